@@ -1,0 +1,97 @@
+//! Frame Jacobians (body, linear rows first) and their time derivative.
+//!
+//! Column of joint `k` supporting the frame `f`: `J_k = Ad_{g_f⁻¹ g_k} S_k`. For a floating
+//! base the first six columns are `J_b = Ad_{g_f⁻¹}` (pose of `f` in `{B}`), so that
+//! `V_f = J_b V_b + J q̇` (NOTES.md). Their derivative is `J̇_k = ad_{(Ad_{g_f⁻¹ g_k} V_k − V_f)} J_k`.
+
+use crate::algorithms::kinematics::{frame_twist, poses, velocities};
+use crate::algorithms::{check_q, check_v};
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::{FrameId, Model};
+use crate::spatial::{Motion, Se3};
+
+/// Body Jacobian of `frame` into `data.j` (6 x nv).
+pub fn frame_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Result<()> {
+    check_q(model, q)?;
+    check_frame(model, frame)?;
+    poses(model, data, q);
+    jacobian_from_poses(model, data, frame);
+    Ok(())
+}
+
+/// Time derivative of the body Jacobian of `frame` into `data.dj` (and the Jacobian into
+/// `data.j`).
+pub fn frame_jacobian_time_derivative(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    frame: FrameId,
+) -> Result<()> {
+    check_q(model, q)?;
+    check_v(model, "v", v)?;
+    check_frame(model, frame)?;
+    poses(model, data, q);
+    velocities(model, data, v);
+    jacobian_from_poses(model, data, frame);
+    let g_f = frame_pose_root(model, data, frame);
+    let v_f = frame_twist(model, data, frame);
+    data.dj.fill(0.0);
+    if model.is_floating() {
+        let w = g_f.act_inv_motion(&data.v[0]) - v_f;
+        for c in 0..6 {
+            let col = Motion::from_slice(data.j.column(c).as_slice());
+            w.cross_motion(&col)
+                .write_to(data.dj.column_mut(c).as_mut_slice());
+        }
+    }
+    let mut k = model.frames[frame.0].body;
+    while k > 0 {
+        let c = model.v_index(k);
+        let w = g_f.act_inv_motion(&data.o_m_i[k].act_motion(&data.v[k])) - v_f;
+        let col = Motion::from_slice(data.j.column(c).as_slice());
+        w.cross_motion(&col)
+            .write_to(data.dj.column_mut(c).as_mut_slice());
+        k = model.parents[k];
+    }
+    Ok(())
+}
+
+fn check_frame(model: &Model, frame: FrameId) -> Result<()> {
+    if frame.0 < model.frames.len() {
+        Ok(())
+    } else {
+        Err(crate::Error::UnknownName {
+            kind: "frame",
+            name: format!("#{}", frame.0),
+        })
+    }
+}
+
+#[inline]
+fn frame_pose_root(model: &Model, data: &Data, frame: FrameId) -> Se3 {
+    let f = &model.frames[frame.0];
+    data.o_m_i[f.body].compose(&f.placement)
+}
+
+/// Fills `data.j` after the pose pass.
+pub(crate) fn jacobian_from_poses(model: &Model, data: &mut Data, frame: FrameId) {
+    let g_f = frame_pose_root(model, data, frame);
+    data.j.fill(0.0);
+    if model.is_floating() {
+        for c in 0..6 {
+            let mut e = [0.0; 6];
+            e[c] = 1.0;
+            let col = g_f.act_inv_motion(&Motion::from_slice(&e));
+            col.write_to(data.j.column_mut(c).as_mut_slice());
+        }
+    }
+    let mut k = model.frames[frame.0].body;
+    while k > 0 {
+        let s_o = data.o_m_i[k].act_motion(&model.joints[k].subspace());
+        let col = g_f.act_inv_motion(&s_o);
+        col.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
+        k = model.parents[k];
+    }
+}

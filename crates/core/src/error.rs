@@ -1,0 +1,139 @@
+//! Typed errors of the core.
+
+use thiserror::Error;
+
+/// Errors of model construction, URDF loading and the algorithms.
+///
+/// Errors on the control path carry only `&'static str` and numbers, so returning one never
+/// allocates.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// The URDF file could not be read or parsed.
+    #[error("cannot read URDF {path}: {reason}")]
+    UrdfRead {
+        /// The file.
+        path: String,
+        /// What the parser said.
+        reason: String,
+    },
+    /// A joint type that the model does not support.
+    #[error("joint '{joint}': unsupported joint type '{kind}' (supported: revolute, continuous, prismatic, fixed)")]
+    UnsupportedJoint {
+        /// The joint's name.
+        joint: String,
+        /// The URDF type.
+        kind: String,
+    },
+    /// The links and joints do not form a single tree.
+    #[error("kinematic structure is not a tree: {0}")]
+    NotATree(String),
+    /// Missing or non-physical inertia.
+    #[error("link '{link}': invalid inertia: {reason}")]
+    InvalidInertia {
+        /// The link's name.
+        link: String,
+        /// Which condition fails.
+        reason: String,
+    },
+    /// A joint axis of zero (or non-finite) length.
+    #[error("joint '{joint}': axis must be a finite non-zero vector")]
+    InvalidAxis {
+        /// The joint's name.
+        joint: String,
+    },
+    /// A NaN or infinite number in a model description.
+    #[error("{element} '{name}': non-finite number in {field}")]
+    NonFiniteModel {
+        /// "link" or "joint".
+        element: &'static str,
+        /// Its name.
+        name: String,
+        /// Which field.
+        field: &'static str,
+    },
+    /// Inconsistent joint limits.
+    #[error("joint '{joint}': invalid limits: {reason}")]
+    InvalidLimits {
+        /// The joint's name.
+        joint: String,
+        /// Which condition fails.
+        reason: String,
+    },
+    /// A name used twice.
+    #[error("duplicate name '{0}'")]
+    DuplicateName(String),
+    /// A name that the model does not know.
+    #[error("unknown {kind} '{name}'")]
+    UnknownName {
+        /// "frame", "joint" or "link".
+        kind: &'static str,
+        /// The name asked for.
+        name: String,
+    },
+    /// An input of the wrong length.
+    #[error("{what}: expected length {expected}, got {got}")]
+    Dimension {
+        /// The argument.
+        what: &'static str,
+        /// The expected length.
+        expected: usize,
+        /// The given length.
+        got: usize,
+    },
+    /// A NaN or infinite input.
+    #[error("{what}: non-finite value at index {index}")]
+    NonFinite {
+        /// The argument.
+        what: &'static str,
+        /// The first offending index.
+        index: usize,
+    },
+    /// A matrix that should be positive definite is not (numerically).
+    #[error("{0} is not positive definite")]
+    NotPositiveDefinite(&'static str),
+    /// The operation needs a floating-base model.
+    #[error("{0} needs a floating-base model")]
+    NeedsFloatingBase(&'static str),
+    /// The operation needs a fixed-base model.
+    #[error("{0} needs a fixed-base model")]
+    NeedsFixedBase(&'static str),
+    /// A parameter out of its valid range.
+    #[error("{what} = {value}: {reason}")]
+    OutOfRange {
+        /// The parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// Two models that must match do not.
+    #[error("models do not match: {0}")]
+    ModelMismatch(&'static str),
+}
+
+/// Result with the core's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `x` has length `expected`.
+#[inline]
+pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
+    if x.len() == expected {
+        Ok(())
+    } else {
+        Err(Error::Dimension {
+            what,
+            expected,
+            got: x.len(),
+        })
+    }
+}
+
+/// Checks that every entry of `x` is finite.
+#[inline]
+pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite { what, index }),
+    }
+}

@@ -1,0 +1,26 @@
+//! # orbhls-core
+//!
+//! Spatial algebra on SE(3), kinematic trees from URDF, recursive rigid-body algorithms and the
+//! Lagrange-Poincaré decoupling of an orbital robot (Mishra et al., "Inertia-decoupled
+//! equations for hardware-in-the-loop simulation of an orbital robot with external forces").
+//!
+//! Conventions: twists `[v; ω]` linear first, wrenches `[f; n]` force first, body frames; for a
+//! floating base `v = [V_b; q̇]` and generalized forces `[F_b; τ]` (NOTES.md).
+//!
+//! Style: an immutable [`Model`], a preallocated [`Data`], and algorithms as free functions
+//! that write into `data` and never allocate.
+#![warn(missing_docs)]
+
+pub mod algorithms;
+pub mod data;
+pub mod error;
+pub mod linalg;
+pub mod model;
+pub mod spatial;
+pub mod urdf;
+
+pub use data::Data;
+pub use error::{Error, Result};
+pub use model::{Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, Root};
+pub use spatial::{Force, Inertia, Motion, Se3};
+pub use urdf::{model_from_urdf_file, model_from_urdf_str};

@@ -1,0 +1,1 @@
+//! Simulated facility (placeholder until the plants land).

@@ -7,7 +7,8 @@ mod common;
 use common::{assert_close, lwr4, orbital_lwr4, rows};
 use nalgebra::{DMatrix, Matrix4};
 use orbhls::algorithms::*;
-use orbhls::{Data, Model, Se3};
+use orbhls::lp::{decouple, set_base_twist, LpData};
+use orbhls::{Data, Model, Motion, Se3};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;

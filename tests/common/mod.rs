@@ -55,3 +55,128 @@ pub fn rows(m: &DMatrix<f64>) -> Vec<f64> {
     }
     out
 }
+
+use orbhls::spatial::{exp_so3, Mat3, Vec3};
+use orbhls::{Inertia, JointKind, JointLimits, ModelBuilder, Se3};
+
+/// A small deterministic generator (SplitMix64) for building random models and states.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Next raw 64 bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform index in [0, n).
+    pub fn index(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    /// A vector with entries uniform in [lo, hi).
+    pub fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        (0..n).map(|_| self.uniform(lo, hi)).collect()
+    }
+    /// A 3-vector with entries uniform in [lo, hi).
+    pub fn vec3(&mut self, lo: f64, hi: f64) -> Vec3 {
+        Vec3::new(
+            self.uniform(lo, hi),
+            self.uniform(lo, hi),
+            self.uniform(lo, hi),
+        )
+    }
+    /// A random rotation.
+    pub fn rotation(&mut self) -> Mat3 {
+        exp_so3(&self.vec3(-3.0, 3.0))
+    }
+    /// A random pose within a 1 m cube.
+    pub fn pose(&mut self) -> Se3 {
+        Se3::new(self.rotation(), self.vec3(-0.5, 0.5))
+    }
+    /// A random physically consistent inertia: principal moments from a random ellipsoid of
+    /// mass (so the triangle inequality holds), random axes and centre of mass.
+    pub fn inertia(&mut self) -> Inertia {
+        let m = self.uniform(0.2, 5.0);
+        let (a, b, c) = (
+            self.uniform(0.05, 0.4),
+            self.uniform(0.05, 0.4),
+            self.uniform(0.05, 0.4),
+        );
+        let d = Vec3::new(b * b + c * c, a * a + c * c, a * a + b * b) * (m / 5.0);
+        let r = self.rotation();
+        let ic = r * Mat3::from_diagonal(&d) * r.transpose();
+        Inertia::from_com(m, self.vec3(-0.3, 0.3), ic)
+    }
+    /// A random axis: axis-aligned (either sign) one time in three, otherwise general.
+    pub fn axis(&mut self) -> Vec3 {
+        if self.index(3) == 0 {
+            let mut a = Vec3::zeros();
+            a[self.index(3)] = if self.index(2) == 0 { 1.0 } else { -1.0 };
+            a
+        } else {
+            self.vec3(-1.0, 1.0).normalize()
+        }
+    }
+}
+
+/// A random tree of `n` moving bodies (revolute and prismatic joints about random axes,
+/// random branching), some fixed links and a frame named `ee` on the last body.
+pub fn random_model(seed: u64, n: usize, floating: bool) -> Model {
+    let mut rng = Rng(seed);
+    let root = if floating {
+        Root::Floating
+    } else {
+        Root::Fixed
+    };
+    let root_inertia = if floating {
+        rng.inertia()
+    } else {
+        Inertia::zero()
+    };
+    let mut b = ModelBuilder::new("random", "l0", root, root_inertia).unwrap();
+    let mut links = vec!["l0".to_string()];
+    for i in 1..=n {
+        let parent = links[if rng.index(3) == 0 {
+            rng.index(links.len())
+        } else {
+            links.len() - 1
+        }]
+        .clone();
+        let axis = rng.axis();
+        let kind = if rng.index(4) == 0 {
+            JointKind::Prismatic { axis }
+        } else {
+            JointKind::Revolute { axis }
+        };
+        let name = format!("l{i}");
+        let (origin, inertia) = (rng.pose(), rng.inertia());
+        b.add_joint(
+            &parent,
+            &format!("j{i}"),
+            kind,
+            origin,
+            &name,
+            inertia,
+            JointLimits::default(),
+        )
+        .unwrap();
+        if rng.index(4) == 0 {
+            let fixed = format!("f{i}");
+            let (fo, fi) = (rng.pose(), rng.inertia());
+            b.add_fixed(&name, &format!("fj{i}"), fo, &fixed, fi)
+                .unwrap();
+            links.push(fixed);
+        }
+        links.push(name);
+    }
+    let last = links.last().unwrap().clone();
+    let ee = rng.pose();
+    b.add_frame(&last, "ee", ee).unwrap();
+    b.build().unwrap()
+}

@@ -15,6 +15,7 @@ pub mod algorithms;
 pub mod data;
 pub mod error;
 pub mod linalg;
+pub mod lp;
 pub mod model;
 pub mod spatial;
 pub mod urdf;

@@ -480,10 +480,11 @@ impl Inertia {
     /// From mass, centre of mass `c` and the rotational inertia `I_c` about the centre of
     /// mass (axes parallel to the frame).
     pub fn from_com(mass: f64, com: Vec3, i_c: Mat3) -> Self {
+        let i_o = i_c + parallel_axis(&com) * mass;
         Self {
             mass,
             h: com * mass,
-            i_o: i_c + parallel_axis(&com) * mass,
+            i_o: (i_o + i_o.transpose()) * 0.5,
         }
     }
     /// Centre of mass (the origin for a massless inertia).
@@ -517,10 +518,12 @@ impl Inertia {
         let p = &g.trans;
         let rir = g.rot * self.i_o * g.rot.transpose();
         let cross = hat3(&rh) * hat3(p);
+        let i_o = rir - cross - cross.transpose() + parallel_axis(p) * self.mass;
+        // Symmetrized so that M = Mᵀ holds exactly, not only to rounding.
         Inertia {
             mass: self.mass,
             h: rh + p * self.mass,
-            i_o: rir - cross - cross.transpose() + parallel_axis(p) * self.mass,
+            i_o: (i_o + i_o.transpose()) * 0.5,
         }
     }
     /// The inertia in a child frame `g` given in this (parent) frame: `Ad_gᵀ I Ad_g`.

@@ -37,7 +37,7 @@ pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
 }
 
 /// Fills `data.m` from the composite inertias.
-fn fill_mass_matrix(model: &Model, data: &mut Data) {
+pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
     let floating = model.is_floating();
     data.m.fill(0.0);
     if floating {

@@ -1,0 +1,163 @@
+//! The Lagrange-Poincaré decoupling of an orbital robot (paper Sec. IV-B, NOTES.md).
+//!
+//! With the locked velocity `μ = V_b + A_l q̇` the inertia becomes block-diagonal
+//! `diag(M_b, Λ_q)` (eq. 4), so that the spacecraft motion follows from the Euler-Poincaré
+//! equation (5) and the reconstruction (8) using only `(q, q̇)` and the external wrench, and
+//! the joints from the reduced equation (7).
+//!
+//! [`LpData`] holds every decoupled quantity for one floating-base model, allocated once.
+//! [`decouple`] fills the configuration-dependent ones (`M_b`, `M_bq`, `A_l`, `Λ_q`, `J_b`,
+//! `J`, `J_g`) from one pose pass; the velocity-dependent ones follow from the base state
+//! ([`set_momentum_map`] or [`set_base_twist`]) and [`shape_bias`]; [`model_accelerations`]
+//! gives the orbital robot's `q̈*` and `V̇_b*`.
+
+mod generalized_jacobian;
+mod locked_velocity;
+mod mechanical_connection;
+mod model_accelerations;
+mod reduced_inertia;
+mod residuals;
+mod shape_bias;
+
+pub use generalized_jacobian::generalized_jacobian;
+pub use locked_velocity::{set_base_twist, set_momentum_map};
+pub use mechanical_connection::mechanical_connection;
+pub use model_accelerations::model_accelerations;
+pub use reduced_inertia::reduced_inertia;
+pub use residuals::{euler_poincare_residual, shape_residual};
+pub use shape_bias::shape_bias;
+
+use nalgebra::{Cholesky, DMatrix, DVector, U6};
+
+use crate::algorithms::crba::{composite_inertias, fill_mass_matrix};
+use crate::algorithms::jacobian::jacobian_from_poses;
+use crate::algorithms::kinematics::poses;
+use crate::algorithms::momentum::locked_inertia_derivative_after_composites;
+use crate::data::Data;
+use crate::error::{check_len, Error, Result};
+use crate::model::{FrameId, Model};
+use crate::spatial::{Force, Mat6, Motion};
+
+/// Every Lagrange-Poincaré quantity of one floating-base model, preallocated.
+#[derive(Clone, Debug)]
+pub struct LpData {
+    /// Locked inertia `M_b` (6x6, at `{B}`).
+    pub m_b: Mat6,
+    /// Cholesky factor of `M_b`.
+    pub(crate) m_b_chol: Cholesky<f64, U6>,
+    /// `Ṁ_b(q, q̇)`, filled by [`decouple`] when asked for.
+    pub dm_b: Mat6,
+    /// Coupling inertia `M_bq` (6 x n).
+    pub m_bq: DMatrix<f64>,
+    /// Mechanical connection `A_l = M_b⁻¹ M_bq` (6 x n).
+    pub a_l: DMatrix<f64>,
+    /// Reduced inertia `Λ_q = M_q − M_bqᵀ A_l` (n x n).
+    pub lambda_q: DMatrix<f64>,
+    /// Cholesky factor of `Λ_q` (lower triangle).
+    pub(crate) lambda_chol: DMatrix<f64>,
+    /// Base part `J_b = Ad_{g_e}⁻¹` of the frame Jacobian (6x6).
+    pub j_b: Mat6,
+    /// Joint part `J` of the frame Jacobian (6 x n).
+    pub j: DMatrix<f64>,
+    /// Generalized Jacobian `J_g = J − J_b A_l` (6 x n).
+    pub j_g: DMatrix<f64>,
+    /// Base twist `V_b = μ − A_l q̇` (in `{B}`).
+    pub v_b: Motion,
+    /// Locked velocity `μ = M_b⁻¹ p`.
+    pub mu: Motion,
+    /// Momentum at `{B}`, in `{B}`: `p = M_b μ`.
+    pub p: Force,
+    /// Momentum map `𝒥 = Ad_{g_b}^{-T} p` (inertial frame).
+    pub momentum_map: Force,
+    /// Base part `c_b` of the velocity bias (RNEA with zero acceleration, no gravity).
+    pub c_b: Force,
+    /// Joint part `c_q` of the velocity bias.
+    pub c_q: DVector<f64>,
+    /// `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7).
+    pub b_q: DVector<f64>,
+    /// The orbital robot's joint acceleration `q̈*`.
+    pub qdd: DVector<f64>,
+    /// The orbital robot's base acceleration `V̇_b*`.
+    pub vdot_b: Motion,
+    /// Scratch of length `nv`.
+    pub(crate) v_full: DVector<f64>,
+}
+
+impl LpData {
+    /// Allocates the decoupled quantities of a floating-base `model`.
+    pub fn new(model: &Model) -> Result<Self> {
+        if !model.is_floating() {
+            return Err(Error::NeedsFloatingBase("the Lagrange-Poincaré decoupling"));
+        }
+        let n = model.nq();
+        Ok(Self {
+            m_b: Mat6::identity(),
+            m_b_chol: Cholesky::new(Mat6::identity()).expect("identity is positive definite"),
+            dm_b: Mat6::zeros(),
+            m_bq: DMatrix::zeros(6, n),
+            a_l: DMatrix::zeros(6, n),
+            lambda_q: DMatrix::zeros(n, n),
+            lambda_chol: DMatrix::zeros(n, n),
+            j_b: Mat6::zeros(),
+            j: DMatrix::zeros(6, n),
+            j_g: DMatrix::zeros(6, n),
+            v_b: Motion::zero(),
+            mu: Motion::zero(),
+            p: Force::zero(),
+            momentum_map: Force::zero(),
+            c_b: Force::zero(),
+            c_q: DVector::zeros(n),
+            b_q: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            vdot_b: Motion::zero(),
+            v_full: DVector::zeros(n + 6),
+        })
+    }
+
+    /// `M_b⁻¹ x` for a 6-vector.
+    #[inline]
+    pub fn solve_m_b(&self, x: &crate::spatial::Vec6) -> crate::spatial::Vec6 {
+        self.m_b_chol.solve(x)
+    }
+}
+
+/// Fills the configuration-dependent quantities at `q` for the frame `frame` (where the
+/// external wrench `F_e` acts): `M_b`, `M_bq`, `A_l`, `Λ_q`, `J_b`, `J`, `J_g`, and `Ṁ_b`
+/// when `qd` is given. One pose pass serves them all.
+pub fn decouple(
+    model: &Model,
+    data: &mut Data,
+    lp: &mut LpData,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    frame: FrameId,
+) -> Result<()> {
+    check_len("q", q, model.nq())?;
+    if let Some(qd) = qd {
+        check_len("qd", qd, model.nq())?;
+    }
+    if frame.0 >= model.frames.len() {
+        return Err(Error::UnknownName {
+            kind: "frame",
+            name: String::new(),
+        });
+    }
+    poses(model, data, q);
+    composite_inertias(model, data);
+    if let Some(qd) = qd {
+        lp.dm_b = locked_inertia_derivative_after_composites(model, data, qd);
+    }
+    coupling_inertia(model, data, lp);
+    mechanical_connection(lp)?;
+    reduced_inertia(model, data, lp)?;
+    jacobian_from_poses(model, data, frame);
+    generalized_jacobian(lp, &data.j);
+    Ok(())
+}
+
+/// `M_b` and `M_bq` (the first six rows of `M̂`, filled into `data.m` by the CRBA).
+fn coupling_inertia(model: &Model, data: &mut Data, lp: &mut LpData) {
+    fill_mass_matrix(model, data);
+    lp.m_b = data.m_b;
+    lp.m_bq.copy_from(&data.m.view((0, 6), (6, model.nq())));
+}

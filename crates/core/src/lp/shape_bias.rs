@@ -1,0 +1,30 @@
+//! Shape bias `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7; NOTES.md), from the velocity bias
+//! `c = [c_b; c_q]` of the floating robot (RNEA with zero acceleration, no gravity).
+
+use crate::algorithms::kinematics::velocities;
+use crate::algorithms::rnea::passes;
+use crate::data::Data;
+use crate::lp::LpData;
+use crate::model::Model;
+use crate::spatial::{Force, Motion};
+
+/// Fills `lp.c_b`, `lp.c_q`, `lp.b_q` at `V = [lp.v_b; qd]`, after `decouple` (which left
+/// the poses in `data`).
+pub fn shape_bias(model: &Model, data: &mut Data, lp: &mut LpData, qd: &[f64]) {
+    let n = model.nq();
+    lp.v_b.write_to(&mut lp.v_full.as_mut_slice()[..6]);
+    lp.v_full.as_mut_slice()[6..].copy_from_slice(qd);
+    velocities(model, data, lp.v_full.as_slice());
+    passes(model, data, lp.v_full.as_slice(), None, Motion::zero());
+    lp.c_b = Force::from_slice(&data.tau.as_slice()[..6]);
+    let cb = lp.c_b.to_vec6();
+    for i in 0..n {
+        let cq = data.tau[6 + i];
+        lp.c_q[i] = cq;
+        let mut s = cq;
+        for k in 0..6 {
+            s -= lp.a_l[(k, i)] * cb[k];
+        }
+        lp.b_q[i] = s;
+    }
+}

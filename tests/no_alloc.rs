@@ -1,0 +1,82 @@
+//! Proves with a counting global allocator that the algorithms allocate nothing once `Data`
+//! is built (fixed and floating LWR-4), and that returning an error does not allocate either.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use orbhls::algorithms::*;
+use orbhls::{Data, Model, Se3};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+fn run_all(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
+    let base = Se3::identity();
+    let tool = model.frame_id("tool").unwrap();
+    forward_kinematics(model, data, q).unwrap();
+    forward_kinematics_velocity(model, data, q, v).unwrap();
+    forward_kinematics_acceleration(model, data, q, v, a).unwrap();
+    update_frames(model, data);
+    let _ = frame_pose(model, data, tool);
+    let _ = frame_twist(model, data, tool);
+    let _ = frame_acceleration(model, data, tool);
+    frame_jacobian(model, data, q, tool).unwrap();
+    frame_jacobian_time_derivative(model, data, q, v, tool).unwrap();
+    rnea(model, data, &base, q, v, a).unwrap();
+    bias_forces(model, data, q, v).unwrap();
+    generalized_gravity(model, data, &base, q).unwrap();
+    crba(model, data, q).unwrap();
+    aba(model, data, &base, q, v, a).unwrap();
+    momentum(model, data, q, v).unwrap();
+    kinetic_energy(model, data, q, v).unwrap();
+    potential_energy(model, data, &base, q).unwrap();
+    if model.is_floating() {
+        locked_inertia(model, data, q).unwrap();
+        locked_inertia_derivative(model, data, q, &v[6..]).unwrap();
+    }
+    // Errors are returned without allocating.
+    assert!(rnea(model, data, &base, &q[1..], v, a).is_err());
+}
+
+#[test]
+fn algorithms_allocate_nothing_after_data_is_built() {
+    for model in [common::lwr4(), common::orbital_lwr4()] {
+        let mut data = Data::new(&model);
+        let q = vec![0.3; model.nq()];
+        let v = vec![0.2; model.nv()];
+        let a = vec![-0.1; model.nv()];
+        // The counter itself works: a Vec allocates.
+        assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
+        let n = allocations(|| run_all(&model, &mut data, &q, &v, &a));
+        assert_eq!(n, 0, "{}: {n} allocations in the algorithms", model.name);
+    }
+}

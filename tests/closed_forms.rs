@@ -445,8 +445,9 @@ fn torque_free_rk4_conserves_angular_momentum_and_energy() {
         let energy = 0.5 * (body.m * lin.norm_squared() + ang.dot(&i_w));
         (i_w.norm(), energy)
     };
-    // A tumbling state with components on all three principal directions.
-    let mut v = Vector6::new(0.4, -0.3, 0.2, 1.1, -2.3, 1.7);
+    // A tumbling state, spinning about all three axes.
+    let start = Vector6::new(0.4, -0.3, 0.2, 1.1, -2.3, 1.7);
+    let mut v = start;
     let (h0, e0) = invariants(&v);
     let dt = 1e-3;
     for _ in 0..1000 {
@@ -456,6 +457,9 @@ fn torque_free_rk4_conserves_angular_momentum_and_energy() {
         let k4 = deriv(&(v + k3 * dt));
         v += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
     }
+    // The twist itself must have moved a lot, or conservation would prove nothing.
+    let moved = (v - start).norm();
+    assert!(moved > 0.5, "the twist barely changed: {moved}");
     let (h1, e1) = invariants(&v);
     assert!((h1 - h0).abs() <= DRIFT_TOL * h0, "|I w|: {h0} -> {h1}");
     assert!((e1 - e0).abs() <= DRIFT_TOL * e0, "T: {e0} -> {e1}");

@@ -4,7 +4,10 @@
 use std::path::PathBuf;
 
 use nalgebra::DMatrix;
-use orbhls::{model_from_urdf_file, Model, Root};
+use orbhls::spatial::{exp_se3, exp_so3, Mat3, Vec3};
+use orbhls::{
+    model_from_urdf_file, Inertia, JointKind, JointLimits, Model, ModelBuilder, Motion, Root, Se3,
+};
 
 /// Path of a file in `assets/`.
 pub fn asset(name: &str) -> PathBuf {
@@ -24,9 +27,13 @@ pub fn orbital_lwr4() -> Model {
         .expect("orbital_lwr4.urdf loads")
 }
 
-/// Largest absolute difference, relative to max(1, largest |want|).
+/// Largest absolute difference, relative to max(1, largest |want|); infinite when any value
+/// is not finite.
 pub fn rel_err(got: &[f64], want: &[f64]) -> f64 {
     assert_eq!(got.len(), want.len(), "length mismatch");
+    if got.iter().chain(want).any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
     let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     got.iter()
         .zip(want)
@@ -55,9 +62,6 @@ pub fn rows(m: &DMatrix<f64>) -> Vec<f64> {
     }
     out
 }
-
-use orbhls::spatial::{exp_so3, Mat3, Vec3};
-use orbhls::{Inertia, JointKind, JointLimits, ModelBuilder, Se3};
 
 /// A small deterministic generator (SplitMix64) for building random models and states.
 pub struct Rng(pub u64);
@@ -179,4 +183,43 @@ pub fn random_model(seed: u64, n: usize, floating: bool) -> Model {
     let ee = rng.pose();
     b.add_frame(&last, "ee", ee).unwrap();
     b.build().unwrap()
+}
+
+/// One Runge-Kutta-Munthe-Kaas step (fourth order) of `ġ = g V(g, z)^`, `ż = f(g, z)` on
+/// SE(3) x R^m, with `deriv(g, z) -> (V, ż)`.
+pub fn rkmk4<F>(g: &mut Se3, z: &mut Vec<f64>, dt: f64, mut deriv: F)
+where
+    F: FnMut(&Se3, &[f64]) -> (Motion, Vec<f64>),
+{
+    // ξ̇ = dexp⁻¹_{−ξ} V ≈ V + ½ [ξ, V] + 1/12 [ξ, [ξ, V]] for g = g₀ exp(ξ).
+    let dexp_inv = |xi: &Motion, v: &Motion| {
+        let b = xi.cross_motion(v);
+        *v + b * 0.5 + xi.cross_motion(&b) * (1.0 / 12.0)
+    };
+    let axpy = |x: &[f64], k: &[f64], s: f64| -> Vec<f64> {
+        x.iter().zip(k).map(|(a, b)| a + s * b).collect()
+    };
+    let weights = [1.0, 2.0, 2.0, 1.0];
+    let fractions = [0.5, 0.5, 1.0];
+    let (mut xi, mut gs, mut zs) = (Motion::zero(), *g, z.clone());
+    let (mut sum_xi, mut sum_z) = (Motion::zero(), vec![0.0; z.len()]);
+    for stage in 0..4 {
+        let (v, kz) = deriv(&gs, &zs);
+        let kxi = dexp_inv(&xi, &v);
+        sum_xi += kxi * weights[stage];
+        sum_z = axpy(&sum_z, &kz, weights[stage]);
+        if stage < 3 {
+            let h = fractions[stage] * dt;
+            xi = kxi * h;
+            gs = g.compose(&exp_se3(&xi));
+            zs = axpy(z, &kz, h);
+        }
+    }
+    *g = g.compose(&exp_se3(&(sum_xi * (dt / 6.0))));
+    *z = axpy(z, &sum_z, dt / 6.0);
+}
+
+/// Distance between two poses: `|log(a⁻¹ b)|` (mixed rad and m, as in NOTES.md).
+pub fn pose_error(a: &Se3, b: &Se3) -> f64 {
+    orbhls::spatial::log_se3(&a.inv_compose(b)).to_vec6().norm()
 }

@@ -107,6 +107,21 @@ pub enum Error {
         /// The valid range.
         reason: &'static str,
     },
+    /// A measured joint position outside its limits by more than the tolerance.
+    #[error("q[{index}] = {value}: outside the joint limits [{lower}, {upper}] by more than the tolerance")]
+    JointLimit {
+        /// The joint's index in `q`.
+        index: usize,
+        /// The measured value.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// An input that this modality needs was not given.
+    #[error("missing input: {0}")]
+    Missing(&'static str),
     /// Two models that must match do not.
     #[error("models do not match: {0}")]
     ModelMismatch(&'static str),

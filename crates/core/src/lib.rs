@@ -14,8 +14,11 @@
 pub mod algorithms;
 pub mod data;
 pub mod error;
+pub mod hls;
+pub mod integrate;
 pub mod linalg;
 pub mod lp;
+pub mod maps;
 pub mod model;
 pub mod spatial;
 pub mod urdf;

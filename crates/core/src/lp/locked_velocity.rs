@@ -20,9 +20,9 @@ pub fn set_base_twist(lp: &mut LpData, g_b: &Se3, v_b: &Motion, qd: &[f64]) {
     lp.momentum_map = g_b.act_force(&lp.p);
 }
 
-/// `A_l q̇` as a twist.
+/// `A_l q̇` as a twist (needs `decouple` at the current `q`).
 #[inline]
-pub(crate) fn connection_times(lp: &LpData, qd: &[f64]) -> Motion {
+pub fn connection_times(lp: &LpData, qd: &[f64]) -> Motion {
     let mut x = [0.0; 6];
     for (c, qdc) in qd.iter().enumerate() {
         for (r, xr) in x.iter_mut().enumerate() {
@@ -30,4 +30,12 @@ pub(crate) fn connection_times(lp: &LpData, qd: &[f64]) -> Motion {
         }
     }
     Motion::from_slice(&x)
+}
+
+/// From the locked velocity: `p = M_b μ`, `V_b = μ − A_l q̇`, `𝒥 = Ad_{g_b}^{-T} p`.
+pub fn set_locked_velocity(lp: &mut LpData, g_b: &Se3, mu: &Motion, qd: &[f64]) {
+    lp.mu = *mu;
+    lp.v_b = *mu - connection_times(lp, qd);
+    lp.p = Force::from_vec6(&(lp.m_b * mu.to_vec6()));
+    lp.momentum_map = g_b.act_force(&lp.p);
 }

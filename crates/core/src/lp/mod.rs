@@ -20,7 +20,9 @@ mod residuals;
 mod shape_bias;
 
 pub use generalized_jacobian::generalized_jacobian;
-pub use locked_velocity::{set_base_twist, set_momentum_map};
+pub use locked_velocity::{
+    connection_times, set_base_twist, set_locked_velocity, set_momentum_map,
+};
 pub use mechanical_connection::mechanical_connection;
 pub use model_accelerations::model_accelerations;
 pub use reduced_inertia::reduced_inertia;

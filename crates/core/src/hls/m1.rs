@@ -1,0 +1,115 @@
+//! M1: software simulation of the spacecraft with a fixed-base OGFM (paper Sec. V-B1, Fig. 4).
+//!
+//! The spacecraft state `(g_b, 𝒥)` is integrated from the Euler-Poincaré equation (5) in its
+//! inertial form and the reconstruction (8), using only the measured `(q, q̇)` and `F_e`; the
+//! arm follows the orbital robot through Theorem 1, eq. (13).
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::hls::orbital::OrbitalSim;
+use crate::hls::{
+    check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
+    Method, ObswCommand, OrbitalState,
+};
+use crate::integrate::{integrate_momentum_map, SpacecraftState};
+use crate::lp::{set_base_twist, set_momentum_map};
+use crate::maps::theorem1_fixed;
+use crate::model::{FrameId, Model};
+use crate::spatial::{Motion, Se3};
+
+/// The M1 modality.
+#[derive(Clone, Debug)]
+pub struct M1 {
+    orb: OrbitalSim,
+    ogfm: Model,
+    ogfm_data: Data,
+    ogfm_ee: FrameId,
+    spacecraft: SpacecraftState,
+    config: HlsConfig,
+    cmd: FacilityCommand,
+}
+
+impl M1 {
+    /// An M1 HLS of the floating `orbital` robot on the fixed-base `ogfm`, with the F/T wrench
+    /// measured at `ee_frame` (a frame of both models).
+    pub fn new(orbital: &Model, ogfm: &Model, ee_frame: &str, config: HlsConfig) -> Result<Self> {
+        if ogfm.is_floating() {
+            return Err(Error::NeedsFixedBase("the M1 facility (OGFM)"));
+        }
+        let orb = OrbitalSim::new(orbital, ogfm, ee_frame)?;
+        Ok(Self {
+            ogfm_ee: ogfm.frame_id(ee_frame)?,
+            ogfm_data: Data::new(ogfm),
+            ogfm: ogfm.clone(),
+            spacecraft: SpacecraftState::default(),
+            config,
+            cmd: FacilityCommand::new(orb.model.nq()),
+            orb,
+        })
+    }
+
+    /// The simulated spacecraft state `(g_b, 𝒥)` (already advanced by the last step).
+    pub fn spacecraft(&self) -> &SpacecraftState {
+        &self.spacecraft
+    }
+}
+
+impl Hls for M1 {
+    fn method(&self) -> Method {
+        Method::M1
+    }
+
+    fn nq(&self) -> usize {
+        self.ogfm.nq()
+    }
+
+    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
+        check_reset(self.nq(), q, qd, g_b, v_b)?;
+        self.orb.invalidate();
+        self.orb.decouple_at(q, qd, None)?;
+        set_base_twist(&mut self.orb.lp, g_b, v_b, qd);
+        self.spacecraft = SpacecraftState {
+            g_b: *g_b,
+            momentum_map: self.orb.lp.momentum_map,
+        };
+        self.orb.snapshot(g_b, q, qd);
+        self.orb.invalidate();
+        Ok(())
+    }
+
+    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
+        check_measurement(&self.ogfm, m, self.config.limit_tolerance, false)?;
+        if self.orb.decouple_at(m.q, m.qd, None)? {
+            let sc = self.spacecraft;
+            set_momentum_map(&mut self.orb.lp, &sc.g_b, &sc.momentum_map, m.qd);
+            self.orb.snapshot(&sc.g_b, m.q, m.qd);
+        }
+        Ok(&self.orb.state)
+    }
+
+    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
+        check_command(self.nq(), c, dt)?;
+        self.observe(m)?;
+        self.orb.accelerations(m.qd, c, &m.f_e);
+        let qdd = self.orb.lp.qdd.as_slice();
+        theorem1_fixed(
+            &self.ogfm,
+            &mut self.ogfm_data,
+            m.q,
+            m.qd,
+            qdd,
+            &m.f_e,
+            self.ogfm_ee,
+            self.cmd.tau.as_mut_slice(),
+        )?;
+        self.cmd.check_finite()?;
+        let w_b = self.orb.base_wrench(c, &m.f_e);
+        integrate_momentum_map(&mut self.spacecraft, &self.orb.lp.v_b, &w_b, dt);
+        self.orb.invalidate();
+        Ok(&self.cmd)
+    }
+
+    fn state(&self) -> &OrbitalState {
+        &self.orb.state
+    }
+}

@@ -1,0 +1,119 @@
+//! The simulated orbital robot shared by every modality: its model (in free fall), the
+//! decoupled quantities at the measured joints, and the state reported to the OBSW.
+
+use nalgebra::DVector;
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::hls::{ObswCommand, OrbitalState, VehicleMeasurement};
+use crate::lp::{decouple, model_accelerations, shape_bias, LpData};
+use crate::model::{FrameId, Model};
+use crate::spatial::{Force, Vec3};
+
+/// The orbital robot's model and workspaces.
+#[derive(Clone, Debug)]
+pub(crate) struct OrbitalSim {
+    pub model: Model,
+    pub data: Data,
+    pub lp: LpData,
+    pub ee: FrameId,
+    pub state: OrbitalState,
+    cache: Cache,
+}
+
+/// What the decoupling in `lp` was last computed for.
+#[derive(Clone, Debug)]
+struct Cache {
+    valid: bool,
+    q: DVector<f64>,
+    qd: DVector<f64>,
+    vehicle: Option<VehicleMeasurement>,
+}
+
+impl OrbitalSim {
+    /// Copies the orbital model (gravity removed) and allocates its workspaces.
+    pub fn new(orbital: &Model, facility: &Model, ee_frame: &str) -> Result<Self> {
+        if !orbital.is_floating() {
+            return Err(Error::NeedsFloatingBase("the orbital robot model"));
+        }
+        if orbital.nq() != facility.nq() {
+            return Err(Error::ModelMismatch(
+                "the orbital robot and the facility arm have different joint counts",
+            ));
+        }
+        facility.frame_id(ee_frame)?;
+        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let ee = model.frame_id(ee_frame)?;
+        let n = model.nq();
+        Ok(Self {
+            data: Data::new(&model),
+            lp: LpData::new(&model)?,
+            ee,
+            state: OrbitalState::new(n),
+            cache: Cache {
+                valid: false,
+                q: DVector::zeros(n),
+                qd: DVector::zeros(n),
+                vehicle: None,
+            },
+            model,
+        })
+    }
+
+    /// Decouples at `(q, q̇)` unless the last call was for the same inputs; returns whether it
+    /// recomputed.
+    pub fn decouple_at(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        vehicle: Option<&VehicleMeasurement>,
+    ) -> Result<bool> {
+        let c = &self.cache;
+        if c.valid && c.q.as_slice() == q && c.qd.as_slice() == qd && c.vehicle.as_ref() == vehicle
+        {
+            return Ok(false);
+        }
+        self.cache.valid = false;
+        decouple(
+            &self.model,
+            &mut self.data,
+            &mut self.lp,
+            q,
+            Some(qd),
+            self.ee,
+        )?;
+        self.cache.q.copy_from_slice(q);
+        self.cache.qd.copy_from_slice(qd);
+        self.cache.vehicle = vehicle.copied();
+        self.cache.valid = true;
+        Ok(true)
+    }
+
+    /// Forgets the cached decoupling (after the spacecraft state changed).
+    pub fn invalidate(&mut self) {
+        self.cache.valid = false;
+    }
+
+    /// Copies the base state from `lp` and the joints into the reported state.
+    pub fn snapshot(&mut self, g_b: &crate::spatial::Se3, q: &[f64], qd: &[f64]) {
+        let s = &mut self.state;
+        s.g_b = *g_b;
+        s.v_b = self.lp.v_b;
+        s.mu = self.lp.mu;
+        s.momentum_map = self.lp.momentum_map;
+        s.q.copy_from_slice(q);
+        s.qd.copy_from_slice(qd);
+    }
+
+    /// `q̈*`, `V̇_b*` (into `lp`) for the OBSW command and the external wrench, once the base
+    /// state is set in `lp`.
+    pub fn accelerations(&mut self, qd: &[f64], c: &ObswCommand, f_e: &Force) {
+        shape_bias(&self.model, &mut self.data, &mut self.lp, qd);
+        model_accelerations(&mut self.lp, c.tau_hat, &c.f_b_hat, f_e);
+    }
+
+    /// `F̂_b + J_bᵀ F_e`, the wrench on the spacecraft in `{B}` (eq. 5).
+    pub fn base_wrench(&self, c: &ObswCommand, f_e: &Force) -> Force {
+        c.f_b_hat + Force::from_vec6(&(self.lp.j_b.transpose() * f_e.to_vec6()))
+    }
+}

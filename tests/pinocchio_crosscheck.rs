@@ -31,11 +31,7 @@ fn vec(v: &Value) -> Vec<f64> {
 }
 
 fn flat(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(|r| vec(r))
-        .collect()
+    v.as_array().expect("rows").iter().flat_map(vec).collect()
 }
 
 fn pose(v: &Value) -> Se3 {
@@ -118,6 +114,22 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
             "M_b",
             &rows(&DMatrix::from_column_slice(6, 6, mb.as_slice())),
             &flat(&case["M_b"]),
+            TOL,
+        );
+        let mut lp = LpData::new(model).unwrap();
+        decouple(model, &mut data, &mut lp, &q, None, tool).unwrap();
+        assert_close("A_l", &rows(&lp.a_l), &flat(&case["A_l"]), TOL);
+        assert_close(
+            "Lambda_q",
+            &rows(&lp.lambda_q),
+            &flat(&case["Lambda_q"]),
+            TOL,
+        );
+        set_base_twist(&mut lp, base, &Motion::from_slice(&v[..6]), &v[6..]);
+        assert_close(
+            "p from LP",
+            lp.p.to_vec6().as_slice(),
+            &vec(&case["momentum"]),
             TOL,
         );
     }

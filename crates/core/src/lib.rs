@@ -10,6 +10,8 @@
 //! Style: an immutable [`Model`], a preallocated [`Data`], and algorithms as free functions
 //! that write into `data` and never allocate.
 #![warn(missing_docs)]
+// Index loops mirror the subscripts of the equations they implement.
+#![allow(clippy::needless_range_loop)]
 
 pub mod algorithms;
 pub mod data;

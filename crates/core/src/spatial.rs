@@ -420,7 +420,7 @@ pub fn log_so3(r: &Mat3) -> Vec3 {
     let b = (r + r.transpose()) * 0.5;
     let d = Vec3::new(b[(0, 0)], b[(1, 1)], b[(2, 2)]);
     let k = d.imax();
-    let mut axis: Vec3 = (b.column(k) - Mat3::identity().column(k) * cos_t).into();
+    let mut axis: Vec3 = b.column(k) - Mat3::identity().column(k) * cos_t;
     axis /= axis.norm();
     if axis.dot(&skew) < 0.0 {
         axis = -axis;

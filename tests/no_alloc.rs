@@ -7,7 +7,12 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use orbhls::algorithms::*;
-use orbhls::{Data, Model, Se3};
+use orbhls::hls::{
+    Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap,
+    VehicleMeasurement, M1, M2, M3,
+};
+use orbhls::spatial::Vec3;
+use orbhls::{Data, Force, Model, Motion, Se3};
 
 struct Counting;
 
@@ -78,5 +83,56 @@ fn algorithms_allocate_nothing_after_data_is_built() {
         assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
         let n = allocations(|| run_all(&model, &mut data, &q, &v, &a));
         assert_eq!(n, 0, "{}: {n} allocations in the algorithms", model.name);
+    }
+}
+
+#[test]
+fn every_hls_step_allocates_nothing_after_construction() {
+    let orbital = common::orbital_lwr4();
+    let ogfm = common::lwr4();
+    let vm = common::orbital_lwr4();
+    let cfg = HlsConfig::default();
+    let paper = HlsConfig {
+        vehicle_map: VehicleMap::Paper,
+        ..cfg
+    };
+    let mut all: Vec<Box<dyn Hls>> = vec![
+        Box::new(M1::new(&orbital, &ogfm, "tool", cfg).unwrap()),
+        Box::new(M2::new(&orbital, &vm, "tool", cfg).unwrap()),
+        Box::new(M2::new(&orbital, &vm, "tool", paper).unwrap()),
+        Box::new(M3::new(&orbital, &vm, "tool", cfg).unwrap()),
+        Box::new(Baseline::new(BaselineKind::P0, &orbital, &ogfm, "tool", cfg).unwrap()),
+        Box::new(Baseline::new(BaselineKind::P1, &orbital, &ogfm, "tool", cfg).unwrap()),
+    ];
+    let q = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
+    let qd = [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.05];
+    let tau = [0.5; 7];
+    let vehicle = VehicleMeasurement {
+        pose: Se3::identity(),
+        twist: Motion::new(Vec3::new(0.01, 0.0, 0.0), Vec3::zeros()),
+    };
+    let f_e = Force::new(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.1, 0.0, 0.0));
+    let m = Measurement {
+        q: &q,
+        qd: &qd,
+        f_e,
+        vehicle: Some(vehicle),
+    };
+    let c = ObswCommand {
+        tau_hat: &tau,
+        f_b_hat: Force::new(Vec3::new(0.1, 0.0, 0.0), Vec3::zeros()),
+    };
+    for hls in all.iter_mut() {
+        hls.reset(&q, &qd, &Se3::identity(), &Motion::zero())
+            .unwrap();
+        let n = allocations(|| {
+            for _ in 0..10 {
+                hls.observe(&m).unwrap();
+                hls.step(&m, &c, 1e-3).unwrap();
+            }
+            // Errors do not allocate either.
+            assert!(hls.step(&m, &c, -1.0).is_err());
+        });
+        assert_eq!(n, 0, "{:?}: {n} allocations in observe/step", hls.method());
     }
 }

@@ -70,6 +70,9 @@ pub enum Error {
         /// The name asked for.
         name: String,
     },
+    /// A frame index that the model does not have.
+    #[error("frame index {0} is out of range")]
+    FrameIndex(usize),
     /// An input of the wrong length.
     #[error("{what}: expected length {expected}, got {got}")]
     Dimension {

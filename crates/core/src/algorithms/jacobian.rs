@@ -62,10 +62,7 @@ fn check_frame(model: &Model, frame: FrameId) -> Result<()> {
     if frame.0 < model.frames.len() {
         Ok(())
     } else {
-        Err(crate::Error::UnknownName {
-            kind: "frame",
-            name: format!("#{}", frame.0),
-        })
+        Err(crate::Error::FrameIndex(frame.0))
     }
 }
 

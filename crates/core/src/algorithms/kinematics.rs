@@ -93,6 +93,9 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 }
 
 /// Pose of a frame in the root frame, after forward kinematics.
+///
+/// # Panics
+/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
     let f = &model.frames[frame.0];
@@ -100,6 +103,9 @@ pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
 }
 
 /// Body twist of a frame (in the frame), after [`forward_kinematics_velocity`].
+///
+/// # Panics
+/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
     let f = &model.frames[frame.0];
@@ -107,6 +113,9 @@ pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
 }
 
 /// Body acceleration of a frame (in the frame), after [`forward_kinematics_acceleration`].
+///
+/// # Panics
+/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Motion {
     let f = &model.frames[frame.0];

@@ -50,7 +50,8 @@ impl M2 {
                 "the M2 facility (vehicle-manipulator)",
             ));
         }
-        let orb = OrbitalSim::new(orbital, vm, ee_frame)?;
+        let mut orb = OrbitalSim::new(orbital, vm, ee_frame)?;
+        orb.needs_dm_b = config.vehicle_map == VehicleMap::Paper;
         Ok(Self {
             vm_ee: vm.frame_id(ee_frame)?,
             vm_data: Data::new(vm),

@@ -18,6 +18,8 @@ pub(crate) struct OrbitalSim {
     pub lp: LpData,
     pub ee: FrameId,
     pub state: OrbitalState,
+    /// Whether the decoupling also computes `Ṁ_b` (Theorem 2 needs it).
+    pub needs_dm_b: bool,
     cache: Cache,
 }
 
@@ -50,6 +52,7 @@ impl OrbitalSim {
             lp: LpData::new(&model)?,
             ee,
             state: OrbitalState::new(n),
+            needs_dm_b: false,
             cache: Cache {
                 valid: false,
                 q: DVector::zeros(n),

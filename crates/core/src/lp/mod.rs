@@ -139,10 +139,7 @@ pub fn decouple(
         check_len("qd", qd, model.nq())?;
     }
     if frame.0 >= model.frames.len() {
-        return Err(Error::UnknownName {
-            kind: "frame",
-            name: String::new(),
-        });
+        return Err(Error::FrameIndex(frame.0));
     }
     poses(model, data, q);
     composite_inertias(model, data);

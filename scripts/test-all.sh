@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Runs every test of orbhls on a fresh machine: Rust tests, lints, docs, the examples, the
+# shipped scenarios, and the Python package built into a fresh virtual environment.
+# Usage: scripts/test-all.sh   (from anywhere; needs cargo and python3 >= 3.11)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo doc (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+
+step "cargo test"
+cargo test
+
+step "Rust example: the M1 step in a user's 1 kHz loop"
+cargo run --quiet --example m1_loop
+
+if [ -d assets/scenarios ]; then
+  step "every shipped scenario on the simulated facility (release build)"
+  cargo build --release --quiet -p orbhls-sim --bin orbhls
+  out="$(mktemp -d)"
+  for s in assets/scenarios/*.toml; do
+    name="$(basename "$s" .toml)"
+    target/release/orbhls run "$s" --out "$out/$name.mcap" --summary "$out/$name.json"
+  done
+fi
+
+step "Python package in a fresh virtual environment"
+venv="$(mktemp -d)/venv"
+python3 -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet --upgrade pip
+"$venv/bin/python" -m pip install --quiet .
+"$venv/bin/python" -m pip install --quiet pytest pin mcap matplotlib
+"$venv/bin/python" -m pytest -q python/tests
+step "Python example: an HLS loop with the user's OBSW"
+MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"

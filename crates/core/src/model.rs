@@ -9,7 +9,7 @@
 //! `V_b` the base body twist, linear first, in `{B}` (NOTES.md).
 
 use crate::error::{Error, Result};
-use crate::spatial::{hat3, Inertia, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{Inertia, Mat3, Motion, Se3, Vec3};
 
 /// The motion a joint allows, about or along a unit axis in the joint frame.
 ///
@@ -49,12 +49,24 @@ impl JointKind {
     }
 }
 
-/// Rotation by angle `q` about the unit axis `a` (Rodrigues), exact for axis-aligned axes.
+/// Rotation by angle `q` about the unit axis `a`: `R = c 1 + s â + (1 − c) a aᵀ` (Rodrigues),
+/// written out so that no matrix product is formed.
 #[inline]
 fn axis_rotation(a: &Vec3, q: f64) -> Mat3 {
     let (s, c) = q.sin_cos();
-    let k = hat3(a);
-    Mat3::identity() + k * s + k * k * (1.0 - c)
+    let t = 1.0 - c;
+    let (x, y, z) = (a.x, a.y, a.z);
+    Mat3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
 }
 
 /// Joint limits as given in the URDF; `±∞` where none is given.

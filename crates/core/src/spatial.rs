@@ -514,17 +514,14 @@ impl Inertia {
     /// The inertia expressed in the parent frame of `g` (`Ad_g^{-T} I Ad_g⁻¹`).
     #[inline]
     pub fn transformed(&self, g: &Se3) -> Inertia {
+        // I_o' = R I_o Rᵀ + m S(p) − (ĥ' p̂ + p̂ ĥ'), h' = R h, with ĥ p̂ + p̂ ĥ = p hᵀ + h pᵀ − 2 (h·p) 1.
         let rh = g.rot * self.h;
         let p = &g.trans;
         let rir = g.rot * self.i_o * g.rot.transpose();
-        let cross = hat3(&rh) * hat3(p);
-        let i_o = rir - cross - cross.transpose() + parallel_axis(p) * self.mass;
+        let cross = p * rh.transpose() + rh * p.transpose() - Mat3::identity() * (2.0 * rh.dot(p));
+        let i_o = rir - cross + parallel_axis(p) * self.mass;
         // Symmetrized so that M = Mᵀ holds exactly, not only to rounding.
-        Inertia {
-            mass: self.mass,
-            h: rh + p * self.mass,
-            i_o: (i_o + i_o.transpose()) * 0.5,
-        }
+        Inertia { mass: self.mass, h: rh + p * self.mass, i_o: (i_o + i_o.transpose()) * 0.5 }
     }
     /// The inertia in a child frame `g` given in this (parent) frame: `Ad_gᵀ I Ad_g`.
     #[inline]

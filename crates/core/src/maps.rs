@@ -13,6 +13,7 @@
 //! The external wrench `F_e` is given at the decoupling frame `{E}`, in `{E}`.
 
 use crate::algorithms::jacobian::jacobian_from_poses;
+use crate::algorithms::kinematics::root_poses;
 use crate::algorithms::rnea;
 use crate::data::Data;
 use crate::error::Result;
@@ -34,6 +35,7 @@ pub fn theorem1_fixed(
     tau: &mut [f64],
 ) -> Result<()> {
     rnea(ogfm, data, &Se3::identity(), q, qd, qdd_star)?;
+    root_poses(ogfm, data);
     jacobian_from_poses(ogfm, data, frame);
     subtract_jt_f(&data.j, data.tau.as_slice(), f_e, 0, tau);
     Ok(())
@@ -117,6 +119,7 @@ pub fn general_vehicle_map(
     tau: &mut [f64],
 ) -> Result<()> {
     rnea(vm, data, g_vehicle, q, v, a_star)?;
+    root_poses(vm, data);
     jacobian_from_poses(vm, data, frame);
     let mut w = [0.0; 6];
     subtract_jt_f(&data.j, &data.tau.as_slice()[..6], f_e, 0, &mut w);

@@ -4,7 +4,7 @@
 //! For a floating base, `τ[0..6]` is the wrench applied to the base (force first, in `{B}`)
 //! and `a[0..6]` the base acceleration `V̇_b`, solved from the base's articulated inertia.
 
-use crate::algorithms::kinematics::{poses, velocities};
+use crate::algorithms::kinematics::{local_poses, velocities};
 use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -23,7 +23,7 @@ pub fn aba(
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "tau", tau)?;
-    poses(model, data, q);
+    local_poses(model, data, q);
     velocities(model, data, v);
     articulated_inertias(model, data, v, tau);
     accelerations(model, data, base, tau)

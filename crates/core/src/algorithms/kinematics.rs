@@ -74,6 +74,23 @@ pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
+/// Parent-relative poses only (`data.li_m_i`): all that RNEA and ABA need.
+#[inline]
+pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 1..model.nbodies() {
+        data.li_m_i[i] = model.placements[i].compose(&model.joints[i].transform(q[i - 1]));
+    }
+}
+
+/// Root-frame poses `data.o_m_i` from the parent-relative ones.
+#[inline]
+pub(crate) fn root_poses(model: &Model, data: &mut Data) {
+    data.o_m_i[0] = Se3::identity();
+    for i in 1..model.nbodies() {
+        data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&data.li_m_i[i]);
+    }
+}
+
 /// Twist pass without checks, after [`poses`].
 #[inline]
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {

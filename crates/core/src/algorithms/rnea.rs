@@ -5,14 +5,15 @@
 //! acceleration offset `−Rᵀ g`. For a floating base, `a[0..6]` is the base acceleration `V̇_b`
 //! and `τ[0..6]` the base wrench (force first, in `{B}`) that produces it.
 
-use crate::algorithms::kinematics::{base_motion, poses, velocities};
+use crate::algorithms::kinematics::{base_motion, local_poses, velocities};
 use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
 use crate::spatial::{Motion, Se3};
 
-/// Inverse dynamics with gravity; result in `data.tau`. `base` is the root's pose in the
+/// Inverse dynamics with gravity; result in `data.tau`. Updates the parent-relative poses
+/// `data.li_m_i`, the twists and the body wrenches, not the root-frame poses. `base` is the root's pose in the
 /// world (identity for a fixed base in its usual place).
 pub fn rnea(
     model: &Model,
@@ -25,7 +26,7 @@ pub fn rnea(
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
-    poses(model, data, q);
+    local_poses(model, data, q);
     velocities(model, data, v);
     passes(model, data, v, Some(a), gravity_offset(model, base));
     Ok(())
@@ -35,7 +36,7 @@ pub fn rnea(
 pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
     check_q(model, q)?;
     check_v(model, "v", v)?;
-    poses(model, data, q);
+    local_poses(model, data, q);
     velocities(model, data, v);
     passes(model, data, v, None, Motion::zero());
     Ok(())
@@ -44,7 +45,7 @@ pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Resu
 /// Generalized gravity `g(q)` (for a floating base, the base wrench too); in `data.tau`.
 pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]) -> Result<()> {
     check_q(model, q)?;
-    poses(model, data, q);
+    local_poses(model, data, q);
     for v in data.v.iter_mut() {
         *v = Motion::zero();
     }

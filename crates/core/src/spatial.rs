@@ -360,6 +360,27 @@ impl Se3 {
             .chain(self.trans.iter())
             .all(|x| x.is_finite())
     }
+    /// `Ad_g^{-T} I Ad_g⁻¹`: a 6x6 (articulated) inertia in child coordinates expressed in
+    /// parent coordinates, by 3x3 blocks: rotate `[[A, B], [Bᵀ, C]]` by `R`, then shift by `p`
+    /// (`B' − A' p̂` and `C' + p̂ B' − B'ᵀ p̂ − p̂ A' p̂`).
+    pub fn act_inertia_matrix(&self, i: &Mat6) -> Mat6 {
+        let r = &self.rot;
+        let rt = r.transpose();
+        let a = r * i.fixed_view::<3, 3>(0, 0) * rt;
+        let b = r * i.fixed_view::<3, 3>(0, 3) * rt;
+        let c = r * i.fixed_view::<3, 3>(3, 3) * rt;
+        let ph = hat3(&self.trans);
+        let ap = a * ph;
+        let b2 = b - ap;
+        let pb = ph * b;
+        let c2 = c + pb + pb.transpose() - ph * ap;
+        let mut out = Mat6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c2);
+        out
+    }
     /// Re-orthonormalizes the rotation (polar projection by a few Newton steps), used by
     /// integrators to stop rounding from accumulating over long runs.
     pub fn normalized(&self) -> Se3 {
@@ -640,6 +661,20 @@ mod tests {
             sum += term;
         }
         assert!((exp_se3(&m).to_homogeneous() - sum).norm() < 1e-13);
+    }
+
+    #[test]
+    fn act_inertia_matrix_matches_matrix_form() {
+        let g = pose();
+        let mut i = Mat6::zeros();
+        for r in 0..6 {
+            for c in 0..6 {
+                i[(r, c)] = 1.0 / (1.0 + r as f64 + c as f64) + if r == c { 2.0 } else { 0.0 };
+            }
+        }
+        let ad_inv = g.inverse().ad_matrix();
+        let want = ad_inv.transpose() * i * ad_inv;
+        assert!((g.act_inertia_matrix(&i) - want).norm() < 1e-13);
     }
 
     #[test]

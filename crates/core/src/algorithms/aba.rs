@@ -9,7 +9,7 @@ use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Mat6, Motion, Se3, Vec6};
+use crate::spatial::{Force, Motion, Se3, Vec6};
 
 /// Forward dynamics with gravity; result in `data.ddq`.
 pub fn aba(
@@ -51,10 +51,9 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         data.uu[i] = uu;
         let ia = data.ia[i] - u * u.transpose() / d;
         let pa = data.pa[i] + ia * data.c[i].to_vec6() + u * (uu / d);
-        // Parent-to-child motion map X = Ad_{li}⁻¹; the parent receives Xᵀ I X and Xᵀ p.
-        let x: Mat6 = data.li_m_i[i].inverse().ad_matrix();
+        // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
         let p = model.parents[i];
-        data.ia[p] += x.transpose() * ia * x;
+        data.ia[p] += data.li_m_i[i].act_inertia_matrix(&ia);
         data.pa[p] += data.li_m_i[i].act_force(&Force::from_vec6(&pa)).to_vec6();
     }
 }

@@ -1,0 +1,478 @@
+"""Type stubs of the extension module ``orbhls._orbhls`` (re-exported by ``orbhls``).
+
+Conventions used throughout:
+
+* SI units: m, kg, s, rad, N, N m (prismatic joints: m, m/s, N).
+* Twists are ``[v; w]`` (linear first) and wrenches ``[f; n]`` (force first), both in body
+  frames unless stated otherwise; spatial momenta are ``[linear; angular]``.
+* Poses are 4x4 homogeneous matrices ``[[R, p], [0, 0, 0, 1]]`` mapping frame coordinates to
+  parent (world) coordinates; pose arguments are checked to be rigid motions (tolerance 1e-6).
+* Fixed base: ``q``, ``v``, ``tau`` all have length ``nq``.
+* Floating base: ``q`` holds the joint angles only (length ``nq``); ``v = [V_b; qdot]``
+  (length ``6 + nq``) with ``V_b`` the body twist of the base in the base frame; generalized
+  forces ``[F_b; tau]`` with ``F_b`` the wrench applied at the base, in the base frame. The
+  base pose enters only through gravity (``base_pose`` arguments, identity by default).
+
+Array arguments (``_ArrayLike``) are anything NumPy converts to ``float64``: lists, tuples,
+integer or ``float32`` arrays. Results are new ``float64`` arrays. A wrong shape, a non-real
+dtype or a NaN/infinite entry raises ``ValueError`` or ``TypeError`` whose message names the
+argument and the expected shape, for example ``q: expected shape (7,), got (6,)``.
+"""
+
+from os import PathLike
+from typing import Any, Literal, TypedDict, final
+
+from typing_extensions import disjoint_base
+
+import numpy as np
+import numpy.typing as npt
+
+_ArrayLike = npt.ArrayLike
+_Vector = npt.NDArray[np.float64]
+_Matrix = npt.NDArray[np.float64]
+
+__version__: str
+
+class OrbhlsError(ValueError):
+    """An error reported by the orbhls core, with the core's message.
+
+    Raised for URDF files that cannot be read or describe an invalid model (unsupported joint
+    type, non-physical inertia, not a tree, ...), unknown frame names, operations that need a
+    floating-base (or fixed-base) model, joint positions outside their limits by more than
+    the tolerance, a non-positive time step, and numerical failures (an inertia that is not
+    positive definite). It is a ``ValueError``, so ``except ValueError`` catches it too.
+    """
+
+@final
+class Model:
+    """A robot model loaded from URDF, fixed-base or floating-base (see the module doc for
+    the conventions). Every URDF link is a frame under its own name; fixed joints are merged
+    into their parent body.
+
+    Methods may be called from several threads; calls on one model are serialized and run
+    with the GIL released.
+    """
+
+    @staticmethod
+    def from_urdf(
+        path: str | PathLike[str],
+        floating_base: bool = False,
+        gravity: _ArrayLike = (0.0, 0.0, -9.81),
+    ) -> Model:
+        """Loads a URDF file.
+
+        Args:
+            path: the URDF file.
+            floating_base: make the root link a free rigid body (the spacecraft or vehicle,
+                ``nv = 6 + nq``) instead of fixing it to the world.
+            gravity: gravity in the world frame (m/s^2), shape (3,); ``None`` means the
+                default.
+
+        Raises:
+            OrbhlsError: the file cannot be read or parsed, or the model is invalid.
+        """
+
+    @property
+    def name(self) -> str:
+        """The robot's name (from the URDF)."""
+    @property
+    def nq(self) -> int:
+        """Number of joint coordinates (movable joints)."""
+    @property
+    def nv(self) -> int:
+        """Number of generalized velocities: ``nq`` (fixed base) or ``6 + nq`` (floating)."""
+    @property
+    def is_floating(self) -> bool:
+        """True for a floating-base model."""
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the movable joints, in the order of ``q``."""
+    @property
+    def frame_names(self) -> list[str]:
+        """Names of all frames: every URDF link (the root first), plus extra named frames."""
+    @property
+    def gravity(self) -> _Vector:
+        """Gravity in the world frame (m/s^2), shape (3,)."""
+    @property
+    def lower(self) -> _Vector:
+        """Lower position limits (rad or m), shape (nq,); ``-inf`` where unbounded."""
+    @property
+    def upper(self) -> _Vector:
+        """Upper position limits (rad or m), shape (nq,); ``inf`` where unbounded."""
+    @property
+    def velocity_limit(self) -> _Vector:
+        """Velocity limits (rad/s or m/s), shape (nq,); ``inf`` where none is given."""
+    @property
+    def effort_limit(self) -> _Vector:
+        """Effort limits (N m or N), shape (nq,); ``inf`` where none is given."""
+    @property
+    def total_mass(self) -> float:
+        """Total mass of the robot (kg), the root link included."""
+
+    def crba(self, q: _ArrayLike) -> _Matrix:
+        """Joint-space inertia matrix ``M(q)``, shape (nv, nv), symmetric positive definite.
+
+        For a floating base ``M = [[M_b, M_bq], [M_bq^T, M_q]]``, all at the base frame:
+        ``M_b`` is the locked inertia, ``M_q`` the fixed-base inertia of the arm.
+        """
+
+    def rnea(self, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, base_pose: _ArrayLike | None = None) -> _Vector:
+        """Inverse dynamics with gravity: the generalized forces ``M(q) a + c(q, v) + g(q)``,
+        shape (nv,).
+
+        Args:
+            q: joint positions, shape (nq,).
+            v: generalized velocities, shape (nv,) (floating: ``[V_b; qdot]``).
+            a: generalized accelerations, shape (nv,) (floating: ``[dV_b/dt; qddot]``).
+            base_pose: pose of the root in the world, 4x4 (only gravity depends on it).
+
+        Returns:
+            ``tau`` (N m); for a floating base ``[F_b; tau]``, ``F_b`` the base wrench in
+            the base frame.
+        """
+
+    def aba(self, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, base_pose: _ArrayLike | None = None) -> _Vector:
+        """Forward dynamics with gravity (articulated-body algorithm): the generalized
+        acceleration, shape (nv,), under the generalized forces ``tau`` (shape (nv,); for a
+        floating base ``[F_b; tau]`` with ``F_b`` the wrench at the base in the base frame).
+        For a floating base the first six entries are ``dV_b/dt`` in the base frame.
+        """
+
+    def gravity_torques(self, q: _ArrayLike, base_pose: _ArrayLike | None = None) -> _Vector:
+        """Generalized gravity ``g(q)``, shape (nv,): the generalized forces that hold the
+        robot still against gravity (for a floating base, ``[F_b; tau]`` with the base
+        wrench in the base frame)."""
+
+    def bias_forces(self, q: _ArrayLike, v: _ArrayLike) -> _Vector:
+        """Velocity bias ``c(q, v)`` (Coriolis and centrifugal forces, no gravity), shape
+        (nv,): ``rnea(q, v, 0)`` without gravity."""
+
+    def frame_pose(self, q: _ArrayLike, frame: str, base_pose: _ArrayLike | None = None) -> _Matrix:
+        """Pose of the named frame in the world, 4x4; ``base_pose`` is the root's pose in the
+        world (identity by default).
+
+        Raises:
+            OrbhlsError: unknown frame (the message lists the known ones).
+        """
+
+    def frame_jacobian(self, q: _ArrayLike, frame: str) -> _Matrix:
+        """Body Jacobian of the named frame, shape (6, nv), linear rows first: the frame's
+        body twist ``[v; w]`` (in the frame) is ``J @ v``. For a floating base the first six
+        columns ``J_b`` map the base twist ``V_b``."""
+
+    def momentum(self, q: _ArrayLike, v: _ArrayLike) -> _Vector:
+        """Total spatial momentum ``[linear; angular]`` at the root, in the root frame, shape
+        (6,). For a floating base this is ``p = M_b V_b + M_bq qdot`` at the base, in the
+        base frame (the first six rows of ``M v``)."""
+
+    def kinetic_energy(self, q: _ArrayLike, v: _ArrayLike) -> float:
+        """Kinetic energy ``v^T M(q) v / 2`` (J)."""
+
+    def potential_energy(self, q: _ArrayLike, base_pose: _ArrayLike | None = None) -> float:
+        """Gravitational potential energy ``-sum m_i g . c_i`` (J), zero at the world origin;
+        for a fixed base the root link is left out."""
+
+    def locked_inertia(self, q: _ArrayLike) -> _Matrix:
+        """Locked inertia ``M_b(q)``: the composite inertia of the whole robot at the base,
+        in the base frame, 6x6 (linear first). Floating base only.
+
+        Raises:
+            OrbhlsError: the model has a fixed base.
+        """
+
+    def mechanical_connection(self, q: _ArrayLike) -> _Matrix:
+        """Mechanical connection ``A_l = M_b^{-1} M_bq``, shape (6, nq): the locked velocity
+        is ``mu = V_b + A_l qdot``. Floating base only (``OrbhlsError`` otherwise)."""
+
+    def reduced_inertia(self, q: _ArrayLike) -> _Matrix:
+        """Reduced inertia ``Lambda_q = M_q - M_bq^T A_l``, shape (nq, nq), symmetric positive
+        definite. Floating base only (``OrbhlsError`` otherwise)."""
+
+    def generalized_jacobian(self, q: _ArrayLike, frame: str) -> _Matrix:
+        """Generalized Jacobian ``J_g = J - J_b A_l`` of the named frame, shape (6, nq),
+        linear rows first. Floating base only (``OrbhlsError`` otherwise)."""
+
+class _OrbitalState(TypedDict):
+    """The orbital robot's state, as returned by :meth:`Hls.observe`."""
+
+    base_pose: _Matrix
+    """Spacecraft pose ``g_b``, 4x4, in the inertial frame."""
+    base_twist: _Vector
+    """Spacecraft body twist ``V_b = [v; w]``, shape (6,), in the base frame (m/s, rad/s)."""
+    locked_velocity: _Vector
+    """Locked velocity ``mu = V_b + A_l qdot``, shape (6,), linear first."""
+    momentum: _Vector
+    """Momentum map ``Ad_{g_b}^{-T} p``, shape (6,), ``[linear; angular]`` in the inertial
+    frame (N s, N m s)."""
+    q: _Vector
+    """Joint positions (rad), shape (nq,)."""
+    qd: _Vector
+    """Joint velocities (rad/s), shape (nq,)."""
+
+@disjoint_base
+class Hls:
+    """Base class of the HLS modalities; not constructible itself.
+
+    Each control period of the facility:
+
+    1. ``observe(q, qd, ...)`` gives the orbital robot's state for the on-board software
+       (OBSW), from the measured joints and the simulated spacecraft;
+    2. the OBSW computes its command ``(tau_hat, f_b_hat)``;
+    3. ``step(q, qd, tau_hat, ...)`` returns the facility command for the period starting now,
+       computed from the measurements and the simulated state now, and then advances the
+       simulated spacecraft by ``dt``.
+
+    The orbital robot is simulated in free fall (its model's gravity is ignored); the
+    facility's gravity is compensated by the command. Measured inputs: joint positions ``q``
+    (rad) and velocities ``qd`` (rad/s), shape (nq,); ``f_e`` the external wrench ``[f; n]``
+    at the end-effector frame, in that frame (F/T sensor, N and N m), default zero; for M2 and
+    M3 also the measured vehicle pose (4x4, lab frame) and body twist (``[v; w]`` in the
+    vehicle flange frame). Joint positions outside their limits by more than
+    ``limit_tolerance`` raise ``OrbhlsError``. On any error the state is left as it was.
+    """
+
+    def reset(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        base_pose: _ArrayLike | None = None,
+        base_twist: _ArrayLike | None = None,
+    ) -> None:
+        """Sets the orbital robot's state: joints ``(q, qd)``, spacecraft pose ``base_pose``
+        (4x4, inertial frame; identity by default) and body twist ``base_twist`` (shape (6,),
+        ``[v; w]`` in the base frame; zero by default)."""
+
+    def observe(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        f_e: _ArrayLike | None = None,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> _OrbitalState:
+        """The orbital robot's state at these measurements, for the OBSW; does not advance
+        the simulation. ``vehicle_pose`` and ``vehicle_twist`` are required by M2 and M3 and
+        must be given together."""
+
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> Any:
+        """Facility command for the period starting now; then advances the simulated
+        spacecraft by ``dt``.
+
+        Args:
+            q, qd: measured joint positions (rad) and velocities (rad/s), shape (nq,).
+            tau_hat: the OBSW's joint torques (N m), shape (nq,).
+            f_b_hat: the OBSW's spacecraft wrench ``[f; n]`` in the base frame, shape (6,);
+                zero (free-floating) by default.
+            f_e: measured external wrench at the end-effector frame, in that frame, shape
+                (6,); zero by default.
+            dt: the control period (s), positive.
+            vehicle_pose, vehicle_twist: measured vehicle pose (4x4) and body twist (6,);
+                required by M2 and M3.
+
+        Returns:
+            M1, P0, P1: the facility's joint torques (N m), shape (nq,).
+            M2: ``(tau, vehicle_wrench)``: joint torques and the vehicle's actuation wrench
+            ``[f; n]`` in the vehicle flange frame, shape (6,).
+            M3: ``(tau, vehicle_pose, vehicle_twist)``: joint torques and the vehicle's
+            set-points for the end of the period, a 4x4 pose and a body twist (6,).
+        """
+
+    @property
+    def method(self) -> Literal["m1", "m2", "m3", "p0", "p1"]:
+        """The modality's name."""
+    @property
+    def nq(self) -> int:
+        """Number of arm joints."""
+    @property
+    def base_pose(self) -> _Matrix:
+        """Spacecraft pose ``g_b`` (4x4, inertial frame) of the latest observation (``reset``,
+        ``observe`` or the observation made by ``step``, i.e. before its advance)."""
+    @property
+    def base_twist(self) -> _Vector:
+        """Spacecraft body twist ``V_b`` (6,), ``[v; w]`` in the base frame, of the latest
+        observation."""
+    @property
+    def locked_velocity(self) -> _Vector:
+        """Locked velocity ``mu = V_b + A_l qdot`` (6,), linear first, of the latest
+        observation."""
+    @property
+    def momentum(self) -> _Vector:
+        """Momentum map ``Ad_{g_b}^{-T} p`` (6,), ``[linear; angular]`` in the inertial frame,
+        of the latest observation. Constant in free motion (no ``f_b_hat``, no ``f_e``)."""
+
+@final
+class M1(Hls):
+    """M1: a fixed-base facility manipulator (OGFM) executes the arm; the spacecraft
+    ``(g_b, momentum map)`` is integrated in software from the Euler-Poincare equation using
+    only the measured ``(q, qd)`` and ``f_e``. The command is the OGFM's inverse dynamics
+    (with its gravity) at the orbital robot's joint acceleration, minus ``J^T f_e``
+    (Theorem 1).
+
+    Args:
+        orbital: the orbital robot, a floating-base model.
+        ogfm: the facility arm, a fixed-base model with the same joints.
+        ee_frame: the frame of the F/T sensor (where ``f_e`` acts), in both models.
+        limit_tolerance: how far (rad or m) a measured ``q`` may lie outside its limits.
+    """
+
+    def __new__(
+        cls, orbital: Model, ogfm: Model, ee_frame: str, *, limit_tolerance: float = 0.02
+    ) -> M1: ...
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> _Vector:
+        """Joint torques (N m, shape (nq,)) for the period starting now; then advances the
+        simulated spacecraft by ``dt``. See :meth:`Hls.step`."""
+
+@final
+class M2(Hls):
+    """M2: a vehicle with a wrench (impedance) interface carries the arm; the spacecraft
+    state is read from the measured vehicle pose and twist.
+
+    Args:
+        orbital: the orbital robot, a floating-base model.
+        vm: the vehicle-manipulator, a floating-base model whose root is the vehicle flange.
+        ee_frame: the frame of the F/T sensor, in both models.
+        vehicle_map: ``"general"`` (inverse dynamics of the vehicle-manipulator at the
+            orbital robot's accelerations: keeps pose, twist and joints for any vehicle) or
+            ``"paper"`` (Theorem 2 of the paper: keeps the locked velocity; the pose follows
+            only when the vehicle-manipulator's connection equals the orbital robot's).
+        limit_tolerance: how far (rad or m) a measured ``q`` may lie outside its limits.
+    """
+
+    def __new__(
+        cls,
+        orbital: Model,
+        vm: Model,
+        ee_frame: str,
+        vehicle_map: Literal["general", "paper"] = "general",
+        *,
+        limit_tolerance: float = 0.02,
+    ) -> M2: ...
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> tuple[_Vector, _Vector]:
+        """``(tau, vehicle_wrench)`` for the period starting now: joint torques (N m, shape
+        (nq,)) and the vehicle's actuation wrench ``[f; n]`` in the vehicle flange frame
+        (shape (6,), gravity compensation included). ``vehicle_pose`` and ``vehicle_twist``
+        are required. See :meth:`Hls.step`."""
+
+@final
+class M3(Hls):
+    """M3: a position-controlled (admittance) vehicle carries the arm; the spacecraft is
+    integrated as in M1 and commanded to the vehicle as pose and twist set-points.
+
+    Args:
+        orbital: the orbital robot, a floating-base model.
+        vm: the vehicle-manipulator, a floating-base model whose root is the vehicle flange.
+        ee_frame: the frame of the F/T sensor, in both models.
+        limit_tolerance: how far (rad or m) a measured ``q`` may lie outside its limits.
+    """
+
+    def __new__(
+        cls, orbital: Model, vm: Model, ee_frame: str, *, limit_tolerance: float = 0.02
+    ) -> M3: ...
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> tuple[_Vector, _Matrix, _Vector]:
+        """``(tau, vehicle_pose, vehicle_twist)`` for the period starting now: joint torques
+        (N m, shape (nq,)) and the vehicle set-points at the end of the period, a 4x4 pose in
+        the inertial frame and a body twist ``[v; w]`` (6,). ``vehicle_pose`` and
+        ``vehicle_twist`` (the measured vehicle) are required. See :meth:`Hls.step`."""
+
+@final
+class P0(Hls):
+    """P0 (baseline): the arm as in M1; the spacecraft integrated from the full Hamel
+    equations with state ``(g_b, V_b)`` and the OBSW torques, so residual torques make it
+    drift.
+
+    Args: as :class:`M1`.
+    """
+
+    def __new__(
+        cls, orbital: Model, ogfm: Model, ee_frame: str, *, limit_tolerance: float = 0.02
+    ) -> P0: ...
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> _Vector:
+        """Joint torques (N m, shape (nq,)); then advances the spacecraft by ``dt``."""
+
+@final
+class P1(Hls):
+    """P1 (baseline): the arm as in M1; the spacecraft from the first row of the Hamel
+    equations, with the joint acceleration obtained by differentiating ``qd`` and a
+    first-order low-pass at ``cutoff_hz``: it injects non-physical momentum.
+
+    Args:
+        orbital, ogfm, ee_frame, limit_tolerance: as :class:`M1`.
+        cutoff_hz: cut-off frequency of the low-pass (Hz), positive.
+    """
+
+    def __new__(
+        cls,
+        orbital: Model,
+        ogfm: Model,
+        ee_frame: str,
+        cutoff_hz: float = 10.0,
+        *,
+        limit_tolerance: float = 0.02,
+    ) -> P1: ...
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> _Vector:
+        """Joint torques (N m, shape (nq,)); then advances the spacecraft by ``dt``."""
+
+# -------------------------------------------------------------------------------------------
+# Scenario runner: ``Scenario`` (a wrapper of the scenario runner of crates/sim) goes here.
+# It does not exist yet.
+# -------------------------------------------------------------------------------------------

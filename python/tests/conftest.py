@@ -1,0 +1,78 @@
+"""Shared fixtures: the LWR-4 models shipped in assets/ and small SE(3) helpers."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import orbhls
+
+ASSETS = Path(__file__).resolve().parents[2] / "assets"
+LWR4 = ASSETS / "lwr4.urdf"
+ORBITAL_LWR4 = ASSETS / "orbital_lwr4.urdf"
+ORBITAL_LWR4_600KG = ASSETS / "orbital_lwr4_600kg.urdf"
+TOOL = "tool"
+
+
+@pytest.fixture(scope="session")
+def fixed():
+    """Fixed-base KUKA LWR-4 (the facility arm), gravity (0, 0, -9.81)."""
+    return orbhls.Model.from_urdf(LWR4)
+
+
+@pytest.fixture(scope="session")
+def floating():
+    """The orbital robot: a 105 kg spacecraft carrying the LWR-4, floating base."""
+    return orbhls.Model.from_urdf(ORBITAL_LWR4, floating_base=True)
+
+
+@pytest.fixture(scope="session")
+def free():
+    """The orbital robot in free fall (no gravity), as the HLS simulates it."""
+    return orbhls.Model.from_urdf(ORBITAL_LWR4, floating_base=True, gravity=(0.0, 0.0, 0.0))
+
+
+@pytest.fixture(scope="session")
+def vehicle():
+    """A vehicle-manipulator: the LWR-4 on a 600 kg floating vehicle."""
+    return orbhls.Model.from_urdf(ORBITAL_LWR4_600KG, floating_base=True)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261213)
+
+
+def random_q(rng, model, scale=0.9):
+    return rng.uniform(scale * model.lower, scale * model.upper)
+
+
+def hat(w):
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def exp_se3(twist):
+    """exp of a twist [v; w] (linear first) as a 4x4 matrix."""
+    v, w = np.asarray(twist[:3], float), np.asarray(twist[3:], float)
+    th = np.linalg.norm(w)
+    k = hat(w)
+    if th < 1e-9:
+        a, b, c = 1.0 - th**2 / 6.0, 0.5 - th**2 / 24.0, 1.0 / 6.0 - th**2 / 120.0
+    else:
+        a, b, c = np.sin(th) / th, (1.0 - np.cos(th)) / th**2, (th - np.sin(th)) / th**3
+    g = np.eye(4)
+    g[:3, :3] = np.eye(3) + a * k + b * k @ k
+    g[:3, 3] = (np.eye(3) + b * k + c * k @ k) @ v
+    return g
+
+
+def random_pose(rng):
+    g = exp_se3(np.concatenate([rng.uniform(-1, 1, 3), rng.uniform(-np.pi, np.pi, 3) / np.sqrt(3)]))
+    return g
+
+
+def wrench_to_inertial(g, p):
+    """Ad_g^{-T} p: a body wrench [f; n] at the frame g, expressed at the origin, inertial axes."""
+    r, t = g[:3, :3], g[:3, 3]
+    f = r @ p[:3]
+    return np.concatenate([f, r @ p[3:] + np.cross(t, f)])

@@ -178,6 +178,25 @@ impl Model {
     pub fn v_index(&self, body: usize) -> usize {
         self.base_dofs() + body - 1
     }
+    /// Pose of body `i ≥ 1` in its parent at joint coordinate `q`:
+    /// `X_T(i) ∘ exp(S_i q)`, without the products that are known to be trivial (a revolute
+    /// joint does not translate, a prismatic one does not rotate, most placements are pure
+    /// translations).
+    #[inline]
+    pub fn joint_pose(&self, i: usize, q: f64) -> Se3 {
+        let x = &self.placements[i];
+        let pure_translation = x.rot == Mat3::identity();
+        match &self.joints[i] {
+            JointKind::Revolute { axis } => {
+                let r = axis_rotation(axis, q);
+                Se3::new(if pure_translation { r } else { x.rot * r }, x.trans)
+            }
+            JointKind::Prismatic { axis } => {
+                let d = if pure_translation { axis * q } else { x.rot * (axis * q) };
+                Se3::new(x.rot, x.trans + d)
+            }
+        }
+    }
     /// The frame with this name.
     pub fn frame_id(&self, name: &str) -> Result<FrameId> {
         self.frames

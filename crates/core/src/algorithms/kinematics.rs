@@ -68,7 +68,7 @@ pub(crate) fn base_motion(model: &Model, v: &[f64]) -> Motion {
 pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     data.o_m_i[0] = Se3::identity();
     for i in 1..model.nbodies() {
-        let li = model.placements[i].compose(&model.joints[i].transform(q[i - 1]));
+        let li = model.joint_pose(i, q[i - 1]);
         data.li_m_i[i] = li;
         data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&li);
     }
@@ -78,7 +78,7 @@ pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
 #[inline]
 pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.nbodies() {
-        data.li_m_i[i] = model.placements[i].compose(&model.joints[i].transform(q[i - 1]));
+        data.li_m_i[i] = model.joint_pose(i, q[i - 1]);
     }
 }
 

@@ -3,7 +3,8 @@
 //! - CRBA symmetric positive definite, its columns equal to RNEA at unit accelerations minus
 //!   RNEA at zero acceleration (1e-10 relative);
 //! - ABA(RNEA(a)) = a (1e-9 relative);
-//! - frame Jacobians and their derivative against central finite differences (1e-8);
+//! - frame Jacobians and their derivative against central finite differences (1e-8), and the
+//!   Jacobian-free `Jᵀ F` against the Jacobian (1e-12);
 //! - `Ṁ_b` against a central finite difference of `M_b` along q̇ (1e-8);
 //! - momentum map and energy conserved when a free-floating robot is integrated with no forces
 //!   (RKMK4, 1 ms steps, 0.3 s; 1e-10 relative).
@@ -98,6 +99,23 @@ proptest! {
         };
         let fd_dj = (jac_at(&mut data, eps) - jac_at(&mut data, -eps)) * (0.5 / eps);
         assert_close("dJ vs FD of J", &rows(&dj), &rows(&fd_dj), 1e-8);
+    }
+
+    #[test]
+    fn jacobian_transpose_walk_equals_jacobian_transpose(seed in any::<u64>(), n in 1usize..=16, floating in any::<bool>()) {
+        let model = random_model(seed, n, floating);
+        let mut data = Data::new(&model);
+        let (q, _, _, _) = state(&model, seed);
+        let ee = model.frame_id("ee").unwrap();
+        let f = orbhls::Force::from_slice(&Rng(seed).vec(6, -2.0, 2.0));
+        frame_jacobian(&model, &mut data, &q, ee).unwrap();
+        let fv = f.to_vec6();
+        let want: Vec<f64> = (0..model.nv()).map(|c| (0..6).map(|r| data.j[(r, c)] * fv[r]).sum()).collect();
+        let mut tau = vec![0.0; model.nq()];
+        let root = frame_jacobian_transpose_mul(&model, &data, ee, &f, &mut tau);
+        let mut got = if floating { root.to_vec6().as_slice().to_vec() } else { vec![] };
+        got.extend_from_slice(&tau);
+        assert_close("Jᵀ F by a walk", &got, &want, 1e-12);
     }
 
     #[test]

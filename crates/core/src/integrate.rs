@@ -17,11 +17,12 @@ pub struct SpacecraftState {
 /// `𝒥 ← 𝒥 + dt · Ad_{g_mid}^{-T} w_b` (inertial form of eq. 5) and `g_b ← g_b exp(dt V_b)`
 /// (eq. 8), with `g_mid = g_b exp(dt V_b / 2)`. With no wrench `𝒥` is left exactly as it was.
 pub fn integrate_momentum_map(state: &mut SpacecraftState, v_b: &Motion, w_b: &Force, dt: f64) {
+    let half = exp_se3(&(*v_b * (0.5 * dt)));
+    let g_mid = state.g_b.compose(&half);
     if *w_b != Force::zero() {
-        let g_mid = state.g_b.compose(&exp_se3(&(*v_b * (0.5 * dt))));
         state.momentum_map += g_mid.act_force(w_b) * dt;
     }
-    state.g_b = state.g_b.compose(&exp_se3(&(*v_b * dt)));
+    state.g_b = g_mid.compose(&half);
 }
 
 /// One explicit Lie-Euler step of `(g_b, V_b)` (the Hamel-form baselines P0 and P1):

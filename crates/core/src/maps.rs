@@ -12,9 +12,7 @@
 //!
 //! The external wrench `F_e` is given at the decoupling frame `{E}`, in `{E}`.
 
-use crate::algorithms::jacobian::jacobian_from_poses;
-use crate::algorithms::kinematics::root_poses;
-use crate::algorithms::rnea;
+use crate::algorithms::{frame_jacobian_transpose_mul, rnea};
 use crate::data::Data;
 use crate::error::Result;
 use crate::lp::LpData;
@@ -35,9 +33,10 @@ pub fn theorem1_fixed(
     tau: &mut [f64],
 ) -> Result<()> {
     rnea(ogfm, data, &Se3::identity(), q, qd, qdd_star)?;
-    root_poses(ogfm, data);
-    jacobian_from_poses(ogfm, data, frame);
-    subtract_jt_f(&data.j, data.tau.as_slice(), f_e, 0, tau);
+    frame_jacobian_transpose_mul(ogfm, data, frame, f_e, tau);
+    for (t, id) in tau.iter_mut().zip(data.tau.iter()) {
+        *t = id - *t;
+    }
     Ok(())
 }
 
@@ -78,7 +77,8 @@ pub fn vehicle_gravity(vm: &Model, data: &mut Data, g_vehicle: &Se3, q: &[f64]) 
 
 /// Theorem 2 (eq. 14 through its proof): the total vehicle wrench `F̄` that makes the
 /// vehicle-manipulator's locked velocity follow the orbital robot's, `μ̄ ≡ μ`.
-/// `orb` holds the orbital decoupling with `μ`, `p`, `V_b` and `Ṁ̂_b` set; `vm` the
+/// `orb` holds the orbital decoupling with `μ`, `p`, `V_b`, `Ṁ̂_b` and the projected external
+/// wrench `J_bᵀ F_e` (from the model accelerations) set; `vm` the
 /// vehicle-manipulator's with `M̄_b`, `Ṁ̄_b`, `Ā_l`, `J̄_b`. The actuation to command is
 /// `F̄ − F̄_bd = F̄ + Ḡ_b`.
 pub fn theorem2_total_wrench(
@@ -90,8 +90,7 @@ pub fn theorem2_total_wrench(
 ) -> Force {
     let fe = f_e.to_vec6();
     // ṗ from the Euler-Poincaré equation (5) of the orbital robot.
-    let p_dot =
-        orb.v_b.ad_transpose(&orb.p).to_vec6() + f_b_hat.to_vec6() + orb.j_b.transpose() * fe;
+    let p_dot = orb.v_b.ad_transpose(&orb.p).to_vec6() + f_b_hat.to_vec6() + orb.jt_fe_b.to_vec6();
     let mu = orb.mu.to_vec6();
     let mu_dot: Vec6 = orb.solve_m_b(&(p_dot - orb.dm_b * mu));
     let mb_mu = crate::spatial::Force::from_vec6(&(vm.m_b * mu));
@@ -119,29 +118,10 @@ pub fn general_vehicle_map(
     tau: &mut [f64],
 ) -> Result<()> {
     rnea(vm, data, g_vehicle, q, v, a_star)?;
-    root_poses(vm, data);
-    jacobian_from_poses(vm, data, frame);
-    let mut w = [0.0; 6];
-    subtract_jt_f(&data.j, &data.tau.as_slice()[..6], f_e, 0, &mut w);
-    *wrench = Force::from_slice(&w);
-    subtract_jt_f(&data.j, &data.tau.as_slice()[6..], f_e, 6, tau);
-    Ok(())
-}
-
-/// `out[i] = gen[i] − (Jᵀ F)[offset + i]`.
-fn subtract_jt_f(
-    j: &nalgebra::DMatrix<f64>,
-    gen: &[f64],
-    f: &Force,
-    offset: usize,
-    out: &mut [f64],
-) {
-    let fv = f.to_vec6();
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut s = gen[i];
-        for r in 0..6 {
-            s -= j[(r, offset + i)] * fv[r];
-        }
-        *o = s;
+    let jb_fe = frame_jacobian_transpose_mul(vm, data, frame, f_e, tau);
+    for (i, t) in tau.iter_mut().enumerate() {
+        *t = data.tau[6 + i] - *t;
     }
+    *wrench = Force::from_slice(&data.tau.as_slice()[..6]) - jb_fe;
+    Ok(())
 }

@@ -192,7 +192,11 @@ impl Model {
                 Se3::new(if pure_translation { r } else { x.rot * r }, x.trans)
             }
             JointKind::Prismatic { axis } => {
-                let d = if pure_translation { axis * q } else { x.rot * (axis * q) };
+                let d = if pure_translation {
+                    axis * q
+                } else {
+                    x.rot * (axis * q)
+                };
                 Se3::new(x.rot, x.trans + d)
             }
         }

@@ -542,7 +542,11 @@ impl Inertia {
         let cross = p * rh.transpose() + rh * p.transpose() - Mat3::identity() * (2.0 * rh.dot(p));
         let i_o = rir - cross + parallel_axis(p) * self.mass;
         // Symmetrized so that M = Mᵀ holds exactly, not only to rounding.
-        Inertia { mass: self.mass, h: rh + p * self.mass, i_o: (i_o + i_o.transpose()) * 0.5 }
+        Inertia {
+            mass: self.mass,
+            h: rh + p * self.mass,
+            i_o: (i_o + i_o.transpose()) * 0.5,
+        }
     }
     /// The inertia in a child frame `g` given in this (parent) frame: `Ad_gᵀ I Ad_g`.
     #[inline]

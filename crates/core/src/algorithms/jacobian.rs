@@ -9,7 +9,7 @@ use crate::algorithms::{check_q, check_v};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::{FrameId, Model};
-use crate::spatial::{Motion, Se3};
+use crate::spatial::{Force, Motion, Se3};
 
 /// Body Jacobian of `frame` into `data.j` (6 x nv).
 pub fn frame_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Result<()> {
@@ -70,6 +70,34 @@ fn check_frame(model: &Model, frame: FrameId) -> Result<()> {
 fn frame_pose_root(model: &Model, data: &Data, frame: FrameId) -> Se3 {
     let f = &model.frames[frame.0];
     data.o_m_i[f.body].compose(&f.placement)
+}
+
+/// `Jᵀ F` for a wrench `F` at `frame` (in the frame), without forming `J`: the wrench is
+/// carried from the frame to the root, `F_λ = Ad_{X_i}^{-T} F_i`, and projected on each
+/// supporting joint, `τ_i = S_iᵀ F_i`. Writes the joint part into `tau` (length nq; zero for
+/// joints that do not support the frame) and returns the root part, `J_bᵀ F` (the wrench at
+/// the root, in the root frame). Needs the parent-relative poses `data.li_m_i` of any pose
+/// pass (forward kinematics, RNEA, ABA, CRBA).
+///
+/// # Panics
+/// If `frame` is not a frame of `model` or `tau` is shorter than nq.
+pub fn frame_jacobian_transpose_mul(
+    model: &Model,
+    data: &Data,
+    frame: FrameId,
+    f: &Force,
+    tau: &mut [f64],
+) -> Force {
+    let fr = &model.frames[frame.0];
+    tau[..model.nq()].fill(0.0);
+    let mut w = fr.placement.act_force(f);
+    let mut k = fr.body;
+    while k > 0 {
+        tau[k - 1] = model.joints[k].subspace().dot(&w);
+        w = data.li_m_i[k].act_force(&w);
+        k = model.parents[k];
+    }
+    w
 }
 
 /// Fills `data.j` after the pose pass.

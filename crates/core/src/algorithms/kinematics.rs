@@ -82,15 +82,6 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// Root-frame poses `data.o_m_i` from the parent-relative ones.
-#[inline]
-pub(crate) fn root_poses(model: &Model, data: &mut Data) {
-    data.o_m_i[0] = Se3::identity();
-    for i in 1..model.nbodies() {
-        data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&data.li_m_i[i]);
-    }
-}
-
 /// Twist pass without checks, after [`poses`].
 #[inline]
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {

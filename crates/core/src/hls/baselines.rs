@@ -97,9 +97,9 @@ impl Baseline {
     }
 
     /// P1's base acceleration from the first row of (3) with `q̈̃`.
-    fn p1_base_acceleration(&self, c: &ObswCommand, m: &Measurement) -> Motion {
+    fn p1_base_acceleration(&self, c: &ObswCommand) -> Motion {
         let lp = &self.orb.lp;
-        let mut rhs: Vec6 = self.orb.base_wrench(c, &m.f_e).to_vec6() - lp.c_b.to_vec6();
+        let mut rhs: Vec6 = self.orb.base_wrench(c).to_vec6() - lp.c_b.to_vec6();
         for (k, qdd) in self.qdd_next.iter().enumerate() {
             for r in 0..6 {
                 rhs[r] -= lp.m_bq[(r, k)] * qdd;
@@ -164,7 +164,7 @@ impl Hls for Baseline {
             BaselineKind::P0 => self.orb.lp.vdot_b,
             BaselineKind::P1 => {
                 self.filtered_acceleration(m.qd, dt);
-                self.p1_base_acceleration(c, m)
+                self.p1_base_acceleration(c)
             }
         };
         if !vdot_b.is_finite() {

@@ -103,7 +103,7 @@ impl Hls for M1 {
             self.cmd.tau.as_mut_slice(),
         )?;
         self.cmd.check_finite()?;
-        let w_b = self.orb.base_wrench(c, &m.f_e);
+        let w_b = self.orb.base_wrench(c);
         integrate_momentum_map(&mut self.spacecraft, &self.orb.lp.v_b, &w_b, dt);
         self.orb.invalidate();
         Ok(&self.cmd)

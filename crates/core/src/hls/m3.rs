@@ -125,7 +125,7 @@ impl Hls for M3 {
             self.cmd.tau.as_mut_slice(),
         )?;
         let mut next = self.spacecraft;
-        let w_b = self.orb.base_wrench(c, &m.f_e);
+        let w_b = self.orb.base_wrench(c);
         integrate_momentum_map(&mut next, &lp.v_b, &w_b, dt);
         self.cmd.vehicle_pose = next.g_b;
         self.cmd.vehicle_twist = lp.v_b + lp.vdot_b * dt;

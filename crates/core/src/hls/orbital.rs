@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::{ObswCommand, OrbitalState, VehicleMeasurement};
-use crate::lp::{decouple, model_accelerations, shape_bias, LpData};
+use crate::lp::{decouple_dynamics, project_external_wrench, shape_bias, LpData};
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Vec3};
 
@@ -77,14 +77,8 @@ impl OrbitalSim {
             return Ok(false);
         }
         self.cache.valid = false;
-        decouple(
-            &self.model,
-            &mut self.data,
-            &mut self.lp,
-            q,
-            Some(qd),
-            self.ee,
-        )?;
+        let dm_qd = if self.needs_dm_b { Some(qd) } else { None };
+        decouple_dynamics(&self.model, &mut self.data, &mut self.lp, q, dm_qd)?;
         self.cache.q.copy_from_slice(q);
         self.cache.qd.copy_from_slice(qd);
         self.cache.vehicle = vehicle.copied();
@@ -112,11 +106,20 @@ impl OrbitalSim {
     /// state is set in `lp`.
     pub fn accelerations(&mut self, qd: &[f64], c: &ObswCommand, f_e: &Force) {
         shape_bias(&self.model, &mut self.data, &mut self.lp, qd);
-        model_accelerations(&mut self.lp, c.tau_hat, &c.f_b_hat, f_e);
+        project_external_wrench(
+            &self.model,
+            &self.data,
+            &mut self.lp,
+            self.ee,
+            f_e,
+            c.tau_hat,
+            &c.f_b_hat,
+        );
     }
 
-    /// `F̂_b + J_bᵀ F_e`, the wrench on the spacecraft in `{B}` (eq. 5).
-    pub fn base_wrench(&self, c: &ObswCommand, f_e: &Force) -> Force {
-        c.f_b_hat + Force::from_vec6(&(self.lp.j_b.transpose() * f_e.to_vec6()))
+    /// `F̂_b + J_bᵀ F_e`, the wrench on the spacecraft in `{B}` (eq. 5), after
+    /// [`OrbitalSim::accelerations`].
+    pub fn base_wrench(&self, c: &ObswCommand) -> Force {
+        c.f_b_hat + self.lp.jt_fe_b
     }
 }

@@ -24,7 +24,7 @@ pub use locked_velocity::{
     connection_times, set_base_twist, set_locked_velocity, set_momentum_map,
 };
 pub use mechanical_connection::mechanical_connection;
-pub use model_accelerations::model_accelerations;
+pub use model_accelerations::{model_accelerations, project_external_wrench};
 pub use reduced_inertia::reduced_inertia;
 pub use residuals::{euler_poincare_residual, shape_residual};
 pub use shape_bias::shape_bias;
@@ -77,6 +77,10 @@ pub struct LpData {
     pub c_q: DVector<f64>,
     /// `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7).
     pub b_q: DVector<f64>,
+    /// `J_bᵀ F_e`: the external wrench carried to `{B}` (set by the model accelerations).
+    pub jt_fe_b: Force,
+    /// `J_gᵀ F_e`: the external wrench on the shape coordinates (eq. 7).
+    pub jgt_fe: DVector<f64>,
     /// The orbital robot's joint acceleration `q̈*`.
     pub qdd: DVector<f64>,
     /// The orbital robot's base acceleration `V̇_b*`.
@@ -110,6 +114,8 @@ impl LpData {
             c_b: Force::zero(),
             c_q: DVector::zeros(n),
             b_q: DVector::zeros(n),
+            jt_fe_b: Force::zero(),
+            jgt_fe: DVector::zeros(n),
             qdd: DVector::zeros(n),
             vdot_b: Motion::zero(),
             v_full: DVector::zeros(n + 6),
@@ -134,12 +140,27 @@ pub fn decouple(
     qd: Option<&[f64]>,
     frame: FrameId,
 ) -> Result<()> {
+    if frame.0 >= model.frames.len() {
+        return Err(Error::FrameIndex(frame.0));
+    }
+    decouple_dynamics(model, data, lp, q, qd)?;
+    jacobian_from_poses(model, data, frame);
+    generalized_jacobian(lp, &data.j);
+    Ok(())
+}
+
+/// [`decouple`] without the frame Jacobians (`lp.j_b`, `lp.j`, `lp.j_g` are left as they
+/// were): what the HLS steps need, which project the external wrench by a tree walk instead.
+pub(crate) fn decouple_dynamics(
+    model: &Model,
+    data: &mut Data,
+    lp: &mut LpData,
+    q: &[f64],
+    qd: Option<&[f64]>,
+) -> Result<()> {
     check_len("q", q, model.nq())?;
     if let Some(qd) = qd {
         check_len("qd", qd, model.nq())?;
-    }
-    if frame.0 >= model.frames.len() {
-        return Err(Error::FrameIndex(frame.0));
     }
     poses(model, data, q);
     composite_inertias(model, data);
@@ -148,10 +169,7 @@ pub fn decouple(
     }
     coupling_inertia(model, data, lp);
     mechanical_connection(lp)?;
-    reduced_inertia(model, data, lp)?;
-    jacobian_from_poses(model, data, frame);
-    generalized_jacobian(lp, &data.j);
-    Ok(())
+    reduced_inertia(model, data, lp)
 }
 
 /// `M_b` and `M_bq` (the first six rows of `M̂`, filled into `data.m` by the CRBA).

@@ -65,25 +65,69 @@ fn bench_model(label: &str, model: &Model) {
     let base = Se3::identity();
     let n = 20000;
     let report = |name: &str, ns: f64| println!("orbhls {label}/{name} {ns:.1}");
-    report("rnea", median_ns(n, |i| rnea(model, &mut data, &base, black_box(&s[i][0]), &s[i][1], &s[i][2]).unwrap()));
-    report("crba", median_ns(n, |i| crba(model, &mut data, black_box(&s[i][0])).unwrap()));
-    report("aba", median_ns(n, |i| aba(model, &mut data, &base, black_box(&s[i][0]), &s[i][1], &s[i][3]).unwrap()));
-    report("frame_jacobian", median_ns(n, |i| frame_jacobian(model, &mut data, black_box(&s[i][0]), tool).unwrap()));
+    report(
+        "rnea",
+        median_ns(n, |i| {
+            rnea(
+                model,
+                &mut data,
+                &base,
+                black_box(&s[i][0]),
+                &s[i][1],
+                &s[i][2],
+            )
+            .unwrap()
+        }),
+    );
+    report(
+        "crba",
+        median_ns(n, |i| crba(model, &mut data, black_box(&s[i][0])).unwrap()),
+    );
+    report(
+        "aba",
+        median_ns(n, |i| {
+            aba(
+                model,
+                &mut data,
+                &base,
+                black_box(&s[i][0]),
+                &s[i][1],
+                &s[i][3],
+            )
+            .unwrap()
+        }),
+    );
+    report(
+        "frame_jacobian",
+        median_ns(n, |i| {
+            frame_jacobian(model, &mut data, black_box(&s[i][0]), tool).unwrap()
+        }),
+    );
 }
 
 fn main() {
     let assets = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
     let fixed = model_from_urdf_file(format!("{assets}/lwr4.urdf"), Root::Fixed).unwrap();
-    let floating = model_from_urdf_file(format!("{assets}/orbital_lwr4.urdf"), Root::Floating).unwrap();
+    let floating =
+        model_from_urdf_file(format!("{assets}/orbital_lwr4.urdf"), Root::Floating).unwrap();
     bench_model("lwr4_fixed", &fixed);
     bench_model("lwr4_floating", &floating);
     let mut m1 = M1::new(&floating, &fixed, "tool", HlsConfig::default()).unwrap();
     let s = states(7, 0);
-    m1.reset(&s[0][0], &s[0][1], &Se3::identity(), &Motion::zero()).unwrap();
+    m1.reset(&s[0][0], &s[0][1], &Se3::identity(), &Motion::zero())
+        .unwrap();
     let f_e = Force::new(Vec3::new(1.0, 2.0, 3.0), Vec3::zeros());
     let ns = median_ns(5000, |i| {
-        let m = Measurement { q: black_box(&s[i][0]), qd: &s[i][1], f_e, vehicle: None };
-        let c = ObswCommand { tau_hat: &s[i][3], f_b_hat: Force::zero() };
+        let m = Measurement {
+            q: black_box(&s[i][0]),
+            qd: &s[i][1],
+            f_e,
+            vehicle: None,
+        };
+        let c = ObswCommand {
+            tau_hat: &s[i][3],
+            f_b_hat: Force::zero(),
+        };
         m1.observe(&m).unwrap();
         black_box(m1.step(&m, &c, 1e-3).unwrap());
     });

@@ -1,1 +1,38 @@
-//! Simulated facility (placeholder until the plants land).
+//! # orbhls-sim
+//!
+//! A simulated on-ground facility for the HLS modalities of `orbhls-core`, and the scenarios
+//! that exercise them:
+//!
+//! - [`plant`]: the facility manipulators (the fixed-base KUKA LWR-4, and the LWR-4 carried by
+//!   a position-controlled or a wrench-controlled vehicle), whose true parameters differ from
+//!   the HLS's models;
+//! - [`sensors`]: encoders, velocity estimation, the F/T sensor, the vehicle's twist estimate
+//!   and delays, all seeded;
+//! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
+//! - [`obsw`]: example on-board software controllers;
+//! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
+//! - [`p1_vehicle`]: the P1 baseline on a position-controlled vehicle;
+//! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
+//!   [`log`]: MCAP logs.
+//!
+//! Conventions are the core's: twists `[v; ω]` linear first, wrenches `[f; n]` force first,
+//! body frames. The lab frame of a vehicle facility is the inertial frame of the orbital robot;
+//! the fixed-base facility has no lab-fixed client (the spacecraft exists only in software).
+#![warn(missing_docs)]
+// Index loops mirror the subscripts of the equations they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod contact;
+pub mod error;
+pub mod integrator;
+pub mod log;
+pub mod metrics;
+pub mod obsw;
+pub mod p1_vehicle;
+pub mod plant;
+pub mod reference;
+pub mod run;
+pub mod scenario;
+pub mod sensors;
+
+pub use error::{Result, SimError};

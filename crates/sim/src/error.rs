@@ -1,0 +1,62 @@
+//! Errors of the simulator: configuration errors (exit code 2 in the CLI) and run failures
+//! (exit code 1).
+
+use thiserror::Error;
+
+/// What can go wrong in a scenario.
+#[derive(Debug, Error)]
+pub enum SimError {
+    /// A scenario file that cannot be read, parsed or validated; names the file and the key.
+    #[error("{file}: {message}")]
+    Config {
+        /// The scenario (or model) file.
+        file: String,
+        /// What is wrong, naming the key.
+        message: String,
+    },
+    /// An error of the dynamics core during a run.
+    #[error("at t = {t:.4} s: {source}")]
+    Core {
+        /// Simulated time of the failure.
+        t: f64,
+        /// The core's error.
+        source: orbhls_core::Error,
+    },
+    /// A simulated quantity became non-finite or left its physical range.
+    #[error("at t = {t:.4} s: {what}")]
+    Diverged {
+        /// Simulated time of the failure.
+        t: f64,
+        /// What diverged.
+        what: String,
+    },
+    /// Writing a log or summary failed.
+    #[error("{path}: {message}")]
+    Output {
+        /// The output file.
+        path: String,
+        /// What failed.
+        message: String,
+    },
+}
+
+impl SimError {
+    /// A configuration error in `file` about `message`.
+    pub fn config(file: impl Into<String>, message: impl Into<String>) -> Self {
+        SimError::Config {
+            file: file.into(),
+            message: message.into(),
+        }
+    }
+    /// A core error at simulated time `t`.
+    pub fn core(t: f64, source: orbhls_core::Error) -> Self {
+        SimError::Core { t, source }
+    }
+    /// True for configuration errors (usage, scenario, model files).
+    pub fn is_config(&self) -> bool {
+        matches!(self, SimError::Config { .. })
+    }
+}
+
+/// Result with [`SimError`].
+pub type Result<T> = std::result::Result<T, SimError>;

@@ -1,0 +1,146 @@
+//! MCAP logs of a run: JSON messages with JSON-schema schemas (viewable in Foxglove), one
+//! message per channel per control period, stamped with the simulated time
+//! (`log_time = publish_time = t` in ns). Chunks are uncompressed.
+//!
+//! Channels: `/orbital_state` (the HLS's `g_b, V_b, μ, 𝒥, q, q̇`), `/reference_state`,
+//! `/obsw_command`, `/facility_command`, `/measurement`, `/contact` (true wrench at the tool
+//! and status, of the facility and of the reference), `/plant_state` (the facility's true
+//! joints and vehicle, and the momentum map measured on it) and `/tf`
+//! (`foxglove.FrameTransforms`: the HLS's spacecraft and arm under `hls/`, the reference under
+//! `reference/`, the facility under `facility/`, all from the frame `world`).
+
+mod messages;
+mod schemas;
+mod tf;
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use mcap::records::MessageHeader;
+use mcap::{WriteOptions, Writer};
+use serde::Serialize;
+
+use crate::error::{Result, SimError};
+pub use messages::StepRecord;
+pub use tf::TransformTree;
+
+/// The channels, in the order of [`TOPICS`].
+pub const TOPICS: [&str; 8] = [
+    "/orbital_state",
+    "/reference_state",
+    "/obsw_command",
+    "/facility_command",
+    "/measurement",
+    "/contact",
+    "/plant_state",
+    "/tf",
+];
+
+/// An open MCAP log.
+pub struct McapLog {
+    writer: Writer<BufWriter<File>>,
+    path: String,
+    channels: [u16; 8],
+    sequence: u32,
+    buf: Vec<u8>,
+    tf: TransformTree,
+}
+
+fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
+    SimError::Output {
+        path: path.to_string(),
+        message: e.to_string(),
+    }
+}
+
+impl McapLog {
+    /// Creates the log at `path` with its schemas and channels; `tf` names the frames.
+    pub fn create(
+        path: &Path,
+        tf: TransformTree,
+        metadata: &BTreeMap<String, String>,
+    ) -> Result<Self> {
+        let p = path.display().to_string();
+        let file = File::create(path).map_err(|e| output_error(&p, e))?;
+        let options = WriteOptions::new().compression(None).profile("");
+        let mut writer = options
+            .create(BufWriter::new(file))
+            .map_err(|e| output_error(&p, e))?;
+        let mut channels = [0u16; 8];
+        for (i, topic) in TOPICS.iter().enumerate() {
+            let (name, schema) = schemas::for_topic(topic);
+            let data = serde_json::to_vec(&schema).map_err(|e| output_error(&p, e))?;
+            let sid = writer
+                .add_schema(name, "jsonschema", &data)
+                .map_err(|e| output_error(&p, e))?;
+            channels[i] = writer
+                .add_channel(sid, topic, "json", &BTreeMap::new())
+                .map_err(|e| output_error(&p, e))?;
+        }
+        writer
+            .write_metadata(&mcap::records::Metadata {
+                name: "orbhls".into(),
+                metadata: metadata.clone(),
+            })
+            .map_err(|e| output_error(&p, e))?;
+        Ok(Self {
+            writer,
+            path: p,
+            channels,
+            sequence: 0,
+            buf: Vec::with_capacity(16 * 1024),
+            tf,
+        })
+    }
+
+    fn write<T: Serialize>(&mut self, channel: usize, t_ns: u64, msg: &T) -> Result<()> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg).map_err(|e| output_error(&self.path, e))?;
+        let header = MessageHeader {
+            channel_id: self.channels[channel],
+            sequence: self.sequence,
+            log_time: t_ns,
+            publish_time: t_ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buf)
+            .map_err(|e| output_error(&self.path, e))
+    }
+
+    /// Writes one message on every channel for the period starting at `t`.
+    pub fn write_step(&mut self, r: &StepRecord) -> Result<()> {
+        let t_ns = (r.t * 1e9).round() as u64;
+        self.write(0, t_ns, &messages::state(r.t, r.hls))?;
+        self.write(1, t_ns, &messages::state(r.t, r.reference))?;
+        self.write(2, t_ns, &messages::obsw(r.t, r.obsw))?;
+        self.write(3, t_ns, &messages::facility(r.t, r.facility))?;
+        self.write(4, t_ns, &messages::measurement(r.t, r.measurement))?;
+        self.write(5, t_ns, &messages::contact(r))?;
+        self.write(6, t_ns, &messages::plant(r))?;
+        self.tf.update(r)?;
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, &self.tf.message(t_ns))
+            .map_err(|e| output_error(&self.path, e))?;
+        let header = MessageHeader {
+            channel_id: self.channels[7],
+            sequence: self.sequence,
+            log_time: t_ns,
+            publish_time: t_ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buf)
+            .map_err(|e| output_error(&self.path, e))?;
+        self.sequence = self.sequence.wrapping_add(1);
+        Ok(())
+    }
+
+    /// Writes the summary section and closes the file.
+    pub fn finish(mut self) -> Result<()> {
+        self.writer
+            .finish()
+            .map(|_| ())
+            .map_err(|e| output_error(&self.path, e))
+    }
+}

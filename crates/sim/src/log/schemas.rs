@@ -1,0 +1,183 @@
+//! JSON schemas of the log's messages.
+
+use serde_json::{json, Value};
+
+fn num() -> Value {
+    json!({"type": "number"})
+}
+
+fn array(n: Option<usize>, what: &str) -> Value {
+    match n {
+        Some(n) => {
+            json!({"type": "array", "items": num(), "minItems": n, "maxItems": n, "description": what})
+        }
+        None => json!({"type": "array", "items": num(), "description": what}),
+    }
+}
+
+fn twist(what: &str) -> Value {
+    array(Some(6), &format!("{what}, twist [v; w] linear first"))
+}
+
+fn wrench(what: &str) -> Value {
+    array(Some(6), &format!("{what}, wrench [f; n] force first"))
+}
+
+fn quaternion() -> Value {
+    json!({
+        "title": "foxglove.Quaternion",
+        "type": "object",
+        "properties": {"x": num(), "y": num(), "z": num(), "w": num()},
+        "required": ["x", "y", "z", "w"]
+    })
+}
+
+fn pose(what: &str) -> Value {
+    json!({
+        "type": "object",
+        "description": what,
+        "properties": {"position": array(Some(3), "m"), "orientation": quaternion()},
+        "required": ["position", "orientation"]
+    })
+}
+
+fn object(title: &str, props: Value) -> Value {
+    let required: Vec<String> = props
+        .as_object()
+        .map(|m| m.keys().cloned().collect())
+        .unwrap_or_default();
+    json!({"title": title, "type": "object", "properties": props, "required": required})
+}
+
+fn state(title: &str) -> Value {
+    object(
+        title,
+        json!({
+            "t": num(),
+            "g_b": pose("spacecraft pose in the inertial frame"),
+            "v_b": twist("spacecraft body twist"),
+            "mu": twist("locked velocity"),
+            "momentum_map": wrench("momentum map, inertial frame"),
+            "q": array(None, "joint positions (rad)"),
+            "qd": array(None, "joint velocities (rad/s)")
+        }),
+    )
+}
+
+fn vehicle() -> Value {
+    json!({
+        "type": ["object", "null"],
+        "properties": {"pose": pose("vehicle flange {B} in the lab"), "twist": twist("body twist")}
+    })
+}
+
+fn contact_side() -> Value {
+    json!({
+        "type": "object",
+        "properties": {
+            "wrench": wrench("external wrench at the tool, tool frame"),
+            "active": {"type": "boolean"},
+            "touching": {"type": "boolean"},
+            "pushing": {"type": "boolean"},
+            "depth": num(),
+            "normal_force": num()
+        }
+    })
+}
+
+fn frame_transforms() -> Value {
+    let time = json!({
+        "type": "object",
+        "title": "time",
+        "properties": {
+            "sec": {"type": "integer", "minimum": 0},
+            "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}
+        }
+    });
+    let vector3 = json!({
+        "title": "foxglove.Vector3",
+        "type": "object",
+        "properties": {"x": num(), "y": num(), "z": num()},
+        "required": ["x", "y", "z"]
+    });
+    let item = json!({
+        "title": "foxglove.FrameTransform",
+        "type": "object",
+        "properties": {
+            "timestamp": time,
+            "parent_frame_id": {"type": "string"},
+            "child_frame_id": {"type": "string"},
+            "translation": vector3,
+            "rotation": quaternion()
+        },
+        "required": ["timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"]
+    });
+    json!({
+        "title": "foxglove.FrameTransforms",
+        "type": "object",
+        "properties": {"transforms": {"type": "array", "items": item}},
+        "required": ["transforms"]
+    })
+}
+
+/// The schema name and schema of a topic.
+pub fn for_topic(topic: &str) -> (&'static str, Value) {
+    match topic {
+        "/orbital_state" => ("orbhls.OrbitalState", state("orbhls.OrbitalState")),
+        "/reference_state" => ("orbhls.OrbitalState", state("orbhls.OrbitalState")),
+        "/obsw_command" => (
+            "orbhls.ObswCommand",
+            object(
+                "orbhls.ObswCommand",
+                json!({"t": num(), "tau_hat": array(None, "N m"), "f_b_hat": wrench("spacecraft wrench in {B}")}),
+            ),
+        ),
+        "/facility_command" => (
+            "orbhls.FacilityCommand",
+            object(
+                "orbhls.FacilityCommand",
+                json!({
+                    "t": num(),
+                    "tau": array(None, "arm torques (N m)"),
+                    "vehicle_wrench": wrench("impedance vehicle wrench in {B}"),
+                    "vehicle_pose": pose("admittance vehicle set-point"),
+                    "vehicle_twist": twist("admittance vehicle set-point")
+                }),
+            ),
+        ),
+        "/measurement" => (
+            "orbhls.Measurement",
+            object(
+                "orbhls.Measurement",
+                json!({
+                    "t": num(),
+                    "q": array(None, "rad"),
+                    "qd": array(None, "rad/s"),
+                    "f_e": wrench("F/T wrench at the tool, tool frame"),
+                    "vehicle": vehicle()
+                }),
+            ),
+        ),
+        "/contact" => (
+            "orbhls.Contact",
+            object(
+                "orbhls.Contact",
+                json!({"t": num(), "facility": contact_side(), "reference": contact_side()}),
+            ),
+        ),
+        "/plant_state" => (
+            "orbhls.PlantState",
+            object(
+                "orbhls.PlantState",
+                json!({
+                    "t": num(),
+                    "q": array(None, "true joint positions (rad)"),
+                    "qd": array(None, "true joint velocities (rad/s)"),
+                    "vehicle": vehicle(),
+                    "momentum_map": {"type": ["array", "null"], "items": num(), "description": "momentum map measured on the vehicle facility"}
+                }),
+            ),
+        ),
+        _ => ("foxglove.FrameTransforms", frame_transforms()),
+    }
+}

@@ -1,0 +1,299 @@
+//! Scores of a run: momentum drift before contact, tracking errors against the reference,
+//! contact statistics and the timing of the HLS step. [`Summary`] is the JSON summary.
+
+use orbhls_core::hls::OrbitalState;
+use orbhls_core::spatial::log_so3;
+use orbhls_core::Force;
+use serde::Serialize;
+
+use crate::contact::ContactStatus;
+
+/// A linear and an angular magnitude (N s and N m s for momenta).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Pair {
+    /// Linear part.
+    pub linear: f64,
+    /// Angular part.
+    pub angular: f64,
+}
+
+impl Pair {
+    fn of(f: &Force) -> Self {
+        Self {
+            linear: f.lin.norm(),
+            angular: f.ang.norm(),
+        }
+    }
+    fn max(&mut self, o: Pair) {
+        self.linear = self.linear.max(o.linear);
+        self.angular = self.angular.max(o.angular);
+    }
+}
+
+/// Largest errors against the reference run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Tracking {
+    /// Joint positions, max over joints and time (rad).
+    pub q_max: f64,
+    /// Spacecraft position (m).
+    pub base_position_max: f64,
+    /// Spacecraft orientation, angle of `R_refᵀ R` (rad).
+    pub base_rotation_max: f64,
+    /// Spacecraft body twist, 6-norm (mixed m/s and rad/s).
+    pub base_twist_max: f64,
+}
+
+impl Tracking {
+    fn update(&mut self, s: &OrbitalState, r: &OrbitalState) {
+        let dq =
+            s.q.iter()
+                .zip(r.q.iter())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        self.q_max = self.q_max.max(dq);
+        let dp = (s.g_b.trans - r.g_b.trans).norm();
+        self.base_position_max = self.base_position_max.max(dp);
+        let dr = log_so3(&(r.g_b.rot.transpose() * s.g_b.rot)).norm();
+        self.base_rotation_max = self.base_rotation_max.max(dr);
+        let dv = (s.v_b.to_vec6() - r.v_b.to_vec6()).norm();
+        self.base_twist_max = self.base_twist_max.max(dv);
+    }
+}
+
+/// Contact statistics of one run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ContactSummary {
+    /// Time of the first contact or push (s); null if none.
+    pub first_s: Option<f64>,
+    /// Total time with an external wrench (s).
+    pub duration_s: f64,
+    /// Number of contact onsets (pushes included).
+    pub count: usize,
+    /// `|𝒥(end) − 𝒥(first contact)|`.
+    pub momentum_gain: Pair,
+}
+
+/// Timing of the HLS step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timing {
+    /// Median (µs).
+    pub step_median_us: f64,
+    /// Maximum (µs).
+    pub step_max_us: f64,
+}
+
+/// The reference run's own statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ReferenceSummary {
+    /// Its contacts.
+    pub contact: ContactSummary,
+    /// Its momentum drift before its first contact (zero up to rounding: it is the truth).
+    pub momentum_drift_free: Pair,
+}
+
+/// Limits the facility hit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Limits {
+    /// Control periods with a saturated joint torque.
+    pub torque_saturated_steps: usize,
+    /// Control periods with the vehicle at its workspace or speed limits.
+    pub vehicle_limited_steps: usize,
+}
+
+/// The summary of a run (JSON).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Method (`m1`, …).
+    pub method: String,
+    /// Control periods.
+    pub steps: usize,
+    /// Control period (s).
+    pub dt: f64,
+    /// `max |𝒥(t) − 𝒥(0)|` of the HLS's orbital state before the first contact.
+    pub momentum_drift_free: Pair,
+    /// Errors against the reference before the first contact of either run.
+    pub tracking_error: Tracking,
+    /// Contacts of the HLS run (from the facility's true external wrench).
+    pub contact: ContactSummary,
+    /// The HLS step alone.
+    pub timing: Timing,
+    /// The seed of the noise.
+    pub seed: u64,
+    /// Vehicles: the drift of the momentum map measured on the facility (vehicle pose, its
+    /// filtered twist and the joints), as the paper's `𝒥̃`.
+    pub facility_momentum_drift_free: Option<Pair>,
+    /// Errors against the reference over the whole run.
+    pub tracking_error_total: Tracking,
+    /// The reference run.
+    pub reference: ReferenceSummary,
+    /// Facility limits.
+    pub limits: Limits,
+    /// Wall time of the whole run, reference included (s).
+    pub wall_time_s: f64,
+}
+
+/// Momentum and contact bookkeeping of one trajectory.
+#[derive(Clone, Copy, Debug, Default)]
+struct Track {
+    j0: Option<Force>,
+    drift: Pair,
+    first: Option<f64>,
+    steps_in_contact: usize,
+    onsets: usize,
+    was_active: bool,
+    j_contact: Option<Force>,
+    j_last: Force,
+}
+
+impl Track {
+    fn update(&mut self, t: f64, j: &Force, status: &ContactStatus) {
+        let j0 = *self.j0.get_or_insert(*j);
+        if status.active() && !self.was_active {
+            self.onsets += 1;
+        }
+        self.was_active = status.active();
+        if status.active() {
+            self.steps_in_contact += 1;
+            if self.first.is_none() {
+                self.first = Some(t);
+                self.j_contact = Some(*j);
+            }
+        }
+        if self.first.is_none() {
+            self.drift.max(Pair::of(&(*j - j0)));
+        }
+        self.j_last = *j;
+    }
+    fn contact(&self, dt: f64) -> ContactSummary {
+        ContactSummary {
+            first_s: self.first,
+            duration_s: self.steps_in_contact as f64 * dt,
+            count: self.onsets,
+            momentum_gain: self
+                .j_contact
+                .map(|jc| Pair::of(&(self.j_last - jc)))
+                .unwrap_or_default(),
+        }
+    }
+}
+
+/// One control period's inputs to the metrics.
+pub struct Sample<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// The HLS's orbital state.
+    pub hls: &'a OrbitalState,
+    /// The facility's contact status.
+    pub hls_status: ContactStatus,
+    /// The momentum map measured on a vehicle facility.
+    pub facility_momentum: Option<Force>,
+    /// The reference state.
+    pub reference: &'a OrbitalState,
+    /// The reference's contact status.
+    pub ref_status: ContactStatus,
+}
+
+/// Accumulates the scores over a run; no allocation per step.
+#[derive(Clone, Debug)]
+pub struct Metrics {
+    dt: f64,
+    hls: Track,
+    facility: Option<Track>,
+    reference: Track,
+    tracking: Tracking,
+    tracking_total: Tracking,
+    step_us: Vec<f64>,
+}
+
+impl Metrics {
+    /// Metrics for a run of `steps` periods of `dt`.
+    pub fn new(steps: usize, dt: f64) -> Self {
+        Self {
+            dt,
+            hls: Track::default(),
+            facility: None,
+            reference: Track::default(),
+            tracking: Tracking::default(),
+            tracking_total: Tracking::default(),
+            step_us: Vec::with_capacity(steps + 1),
+        }
+    }
+
+    /// Adds one period.
+    pub fn update(&mut self, s: &Sample) {
+        self.hls.update(s.t, &s.hls.momentum_map, &s.hls_status);
+        if let Some(j) = s.facility_momentum {
+            self.facility
+                .get_or_insert_with(Track::default)
+                .update(s.t, &j, &s.hls_status);
+        }
+        self.reference
+            .update(s.t, &s.reference.momentum_map, &s.ref_status);
+        if self.hls.first.is_none() && self.reference.first.is_none() {
+            self.tracking.update(s.hls, s.reference);
+        }
+        self.tracking_total.update(s.hls, s.reference);
+    }
+
+    /// Records the duration of one HLS step (µs).
+    pub fn step_time(&mut self, us: f64) {
+        if self.step_us.len() < self.step_us.capacity() {
+            self.step_us.push(us);
+        }
+    }
+
+    /// The current HLS momentum drift before contact.
+    pub fn drift(&self) -> Pair {
+        self.hls.drift
+    }
+
+    fn timing(&mut self) -> Timing {
+        if self.step_us.is_empty() {
+            return Timing::default();
+        }
+        self.step_us.sort_by(f64::total_cmp);
+        let n = self.step_us.len();
+        let median = if n % 2 == 1 {
+            self.step_us[n / 2]
+        } else {
+            0.5 * (self.step_us[n / 2 - 1] + self.step_us[n / 2])
+        };
+        Timing {
+            step_median_us: median,
+            step_max_us: self.step_us[n - 1],
+        }
+    }
+
+    /// The summary, with the run's identification filled in by the caller.
+    #[allow(clippy::too_many_arguments)]
+    pub fn summary(
+        &mut self,
+        scenario: &str,
+        method: &str,
+        steps: usize,
+        seed: u64,
+        limits: Limits,
+        wall_time_s: f64,
+    ) -> Summary {
+        Summary {
+            scenario: scenario.to_string(),
+            method: method.to_string(),
+            steps,
+            dt: self.dt,
+            momentum_drift_free: self.hls.drift,
+            tracking_error: self.tracking,
+            contact: self.hls.contact(self.dt),
+            timing: self.timing(),
+            seed,
+            facility_momentum_drift_free: self.facility.map(|f| f.drift),
+            tracking_error_total: self.tracking_total,
+            reference: ReferenceSummary {
+                contact: self.reference.contact(self.dt),
+                momentum_drift_free: self.reference.drift,
+            },
+            limits,
+            wall_time_s,
+        }
+    }
+}

@@ -1,0 +1,120 @@
+//! Scenarios: a TOML file ([`config`]) naming the orbital robot, the facility, its errors, the
+//! sensors, the environment and the OBSW, every parameter with a default. [`load`] reads and
+//! checks a file; every error names the file and the key.
+
+pub mod build;
+pub mod config;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use orbhls_core::hls::Method;
+use orbhls_core::{Model, Root};
+
+use crate::error::{Result, SimError};
+pub use config::{FacilityKind, ScenarioConfig};
+
+/// A loaded, checked scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The scenario file.
+    pub path: PathBuf,
+    /// Its name.
+    pub name: String,
+    /// Its configuration.
+    pub config: ScenarioConfig,
+    /// The orbital robot (floating).
+    pub orbital: Model,
+    /// The HLS's model of the facility arm: fixed base, or floating rooted at the vehicle
+    /// flange (with the nominal vehicle body for the impedance vehicle).
+    pub facility: Model,
+    /// The methods valid on this scenario.
+    pub methods: Vec<Method>,
+    /// The method run by default.
+    pub default_method: Method,
+}
+
+/// The methods a facility kind supports.
+pub fn facility_methods(kind: FacilityKind) -> &'static [Method] {
+    match kind {
+        FacilityKind::FixedBase => &[Method::M1, Method::P0, Method::P1],
+        FacilityKind::AdmittanceVehicle => &[Method::M3, Method::P1],
+        FacilityKind::ImpedanceVehicle => &[Method::M2],
+    }
+}
+
+/// Reads, parses and checks the scenario at `path`.
+pub fn load(path: impl AsRef<Path>) -> Result<Scenario> {
+    let path = path.as_ref();
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SimError::config(&file, format!("cannot read the scenario: {e}")))?;
+    let config: ScenarioConfig =
+        toml::from_str(&text).map_err(|e| SimError::config(&file, e.to_string()))?;
+    from_config(path, config)
+}
+
+/// Checks an already parsed configuration (model paths relative to `path`'s folder).
+pub fn from_config(path: &Path, config: ScenarioConfig) -> Result<Scenario> {
+    let file = path.display().to_string();
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let orbital = load_model(
+        &file,
+        "orbital.urdf",
+        &dir.join(&config.orbital.urdf),
+        Root::Floating,
+    )?;
+    let root = match config.facility.kind {
+        FacilityKind::FixedBase => Root::Fixed,
+        _ => Root::Floating,
+    };
+    let arm = dir.join(&config.facility.arm_urdf);
+    let mut facility = load_model(&file, "facility.arm_urdf", &arm, root)?;
+    if config.facility.kind == FacilityKind::ImpedanceVehicle {
+        facility.inertias[0] += build::body_inertia(&config.facility.vehicle_body);
+    }
+    validate::check(&file, &config, &orbital, &facility)?;
+    let (methods, default_method) = validate::methods(&file, &config)?;
+    let name = config.name.clone().unwrap_or_else(|| {
+        path.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok(Scenario {
+        path: path.to_path_buf(),
+        name,
+        config,
+        orbital,
+        facility,
+        methods,
+        default_method,
+    })
+}
+
+fn load_model(file: &str, key: &str, urdf: &Path, root: Root) -> Result<Model> {
+    orbhls_core::model_from_urdf_file(urdf, root)
+        .map_err(|e| SimError::config(file, format!("`{key}`: {e}")))
+}
+
+impl Scenario {
+    /// Checks that `method` is valid here.
+    pub fn check_method(&self, method: Method) -> Result<()> {
+        if self.methods.contains(&method) {
+            Ok(())
+        } else {
+            let valid: Vec<&str> = self.methods.iter().map(|m| m.name()).collect();
+            Err(SimError::config(
+                self.path.display().to_string(),
+                format!(
+                    "method `{}` is not valid on this scenario (valid: {})",
+                    method.name(),
+                    valid.join(", ")
+                ),
+            ))
+        }
+    }
+    /// Number of control periods.
+    pub fn steps(&self) -> usize {
+        (self.config.duration / self.config.dt).round() as usize
+    }
+}

@@ -18,7 +18,6 @@ use crate::hls::{
     Method, ObswCommand, OrbitalState,
 };
 use crate::integrate::integrate_base_twist;
-use crate::lp::set_base_twist;
 use crate::maps::theorem1_fixed;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Motion, Se3, Vec6};
@@ -123,24 +122,17 @@ impl Hls for Baseline {
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
         check_reset(self.nq(), q, qd, g_b, v_b)?;
+        self.orb.reset_from_twist(q, qd, g_b, v_b)?;
         self.g_b = *g_b;
         self.v_b = *v_b;
         self.prev_qd.copy_from_slice(qd);
         self.qdd_filtered.fill(0.0);
-        self.orb.invalidate();
-        self.orb.decouple_at(q, qd, None)?;
-        set_base_twist(&mut self.orb.lp, g_b, v_b, qd);
-        self.orb.snapshot(g_b, q, qd);
         Ok(())
     }
 
     fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
         check_measurement(&self.ogfm, m, self.config.limit_tolerance, false)?;
-        if self.orb.decouple_at(m.q, m.qd, None)? {
-            set_base_twist(&mut self.orb.lp, &self.g_b, &self.v_b, m.qd);
-            let g_b = self.g_b;
-            self.orb.snapshot(&g_b, m.q, m.qd);
-        }
+        self.orb.observe_twist(&self.g_b, &self.v_b, m.q, m.qd)?;
         Ok(&self.orb.state)
     }
 

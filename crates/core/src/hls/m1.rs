@@ -12,7 +12,6 @@ use crate::hls::{
     Method, ObswCommand, OrbitalState,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
-use crate::lp::{set_base_twist, set_momentum_map};
 use crate::maps::theorem1_fixed;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Motion, Se3};
@@ -65,25 +64,13 @@ impl Hls for M1 {
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
         check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.orb.invalidate();
-        self.orb.decouple_at(q, qd, None)?;
-        set_base_twist(&mut self.orb.lp, g_b, v_b, qd);
-        self.spacecraft = SpacecraftState {
-            g_b: *g_b,
-            momentum_map: self.orb.lp.momentum_map,
-        };
-        self.orb.snapshot(g_b, q, qd);
-        self.orb.invalidate();
+        self.spacecraft = self.orb.reset_from_twist(q, qd, g_b, v_b)?;
         Ok(())
     }
 
     fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
         check_measurement(&self.ogfm, m, self.config.limit_tolerance, false)?;
-        if self.orb.decouple_at(m.q, m.qd, None)? {
-            let sc = self.spacecraft;
-            set_momentum_map(&mut self.orb.lp, &sc.g_b, &sc.momentum_map, m.qd);
-            self.orb.snapshot(&sc.g_b, m.q, m.qd);
-        }
+        self.orb.observe_momentum(&self.spacecraft, m.q, m.qd)?;
         Ok(&self.orb.state)
     }
 

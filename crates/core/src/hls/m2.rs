@@ -15,8 +15,8 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::orbital::OrbitalSim;
 use crate::hls::{
-    check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
-    Method, ObswCommand, OrbitalState, VehicleMap, VehicleMeasurement,
+    check_command, check_measurement, check_reset, stack, FacilityCommand, Hls, HlsConfig,
+    Measurement, Method, ObswCommand, OrbitalState, VehicleMap, VehicleMeasurement,
 };
 use crate::lp::{
     connection_times, decouple, set_base_twist, set_locked_velocity, shape_bias, LpData,
@@ -112,10 +112,8 @@ impl M2 {
 
     fn general_map(&mut self, m: &Measurement, v: &VehicleMeasurement) -> Result<()> {
         let lp = &self.orb.lp;
-        v.twist.write_to(&mut self.v_full.as_mut_slice()[..6]);
-        self.v_full.as_mut_slice()[6..].copy_from_slice(m.qd);
-        lp.vdot_b.write_to(&mut self.a_full.as_mut_slice()[..6]);
-        self.a_full.as_mut_slice()[6..].copy_from_slice(lp.qdd.as_slice());
+        stack(&mut self.v_full, &v.twist, m.qd);
+        stack(&mut self.a_full, &lp.vdot_b, lp.qdd.as_slice());
         general_vehicle_map(
             &self.vm,
             &mut self.vm_data,
@@ -142,11 +140,7 @@ impl Hls for M2 {
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
         check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.orb.invalidate();
-        self.orb.decouple_at(q, qd, None)?;
-        set_base_twist(&mut self.orb.lp, g_b, v_b, qd);
-        self.orb.snapshot(g_b, q, qd);
-        self.orb.invalidate();
+        self.orb.reset_from_twist(q, qd, g_b, v_b)?;
         Ok(())
     }
 

@@ -14,11 +14,10 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::orbital::OrbitalSim;
 use crate::hls::{
-    check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
-    Method, ObswCommand, OrbitalState,
+    check_command, check_measurement, check_reset, stack, FacilityCommand, Hls, HlsConfig,
+    Measurement, Method, ObswCommand, OrbitalState,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
-use crate::lp::{set_base_twist, set_momentum_map};
 use crate::maps::general_vehicle_map;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Motion, Se3};
@@ -77,15 +76,7 @@ impl Hls for M3 {
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
         check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.orb.invalidate();
-        self.orb.decouple_at(q, qd, None)?;
-        set_base_twist(&mut self.orb.lp, g_b, v_b, qd);
-        self.spacecraft = SpacecraftState {
-            g_b: *g_b,
-            momentum_map: self.orb.lp.momentum_map,
-        };
-        self.orb.snapshot(g_b, q, qd);
-        self.orb.invalidate();
+        self.spacecraft = self.orb.reset_from_twist(q, qd, g_b, v_b)?;
         self.cmd.vehicle_pose = *g_b;
         self.cmd.vehicle_twist = *v_b;
         Ok(())
@@ -93,11 +84,7 @@ impl Hls for M3 {
 
     fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
         check_measurement(&self.vm, m, self.config.limit_tolerance, true)?;
-        if self.orb.decouple_at(m.q, m.qd, None)? {
-            let sc = self.spacecraft;
-            set_momentum_map(&mut self.orb.lp, &sc.g_b, &sc.momentum_map, m.qd);
-            self.orb.snapshot(&sc.g_b, m.q, m.qd);
-        }
+        self.orb.observe_momentum(&self.spacecraft, m.q, m.qd)?;
         Ok(&self.orb.state)
     }
 
@@ -107,10 +94,8 @@ impl Hls for M3 {
         let vehicle = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
         self.orb.accelerations(m.qd, c, &m.f_e);
         let lp = &self.orb.lp;
-        vehicle.twist.write_to(&mut self.v_full.as_mut_slice()[..6]);
-        self.v_full.as_mut_slice()[6..].copy_from_slice(m.qd);
-        lp.vdot_b.write_to(&mut self.a_full.as_mut_slice()[..6]);
-        self.a_full.as_mut_slice()[6..].copy_from_slice(lp.qdd.as_slice());
+        stack(&mut self.v_full, &vehicle.twist, m.qd);
+        stack(&mut self.a_full, &lp.vdot_b, lp.qdd.as_slice());
         let mut unused = Force::zero();
         general_vehicle_map(
             &self.vm,

@@ -214,6 +214,12 @@ pub trait Hls {
     fn state(&self) -> &OrbitalState;
 }
 
+/// `x = [base; joints]`, the generalized vector of a floating model.
+fn stack(x: &mut DVector<f64>, base: &Motion, joints: &[f64]) {
+    base.write_to(&mut x.as_mut_slice()[..6]);
+    x.as_mut_slice()[6..].copy_from_slice(joints);
+}
+
 /// Checks one period's inputs against the facility's model (lengths, finiteness, joint limits).
 fn check_measurement(model: &Model, m: &Measurement, tol: f64, needs_vehicle: bool) -> Result<()> {
     let n = model.nq();

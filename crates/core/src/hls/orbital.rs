@@ -6,9 +6,13 @@ use nalgebra::DVector;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::{ObswCommand, OrbitalState, VehicleMeasurement};
-use crate::lp::{decouple_dynamics, project_external_wrench, shape_bias, LpData};
+use crate::integrate::SpacecraftState;
+use crate::lp::{
+    decouple_dynamics, project_external_wrench, set_base_twist, set_momentum_map, shape_bias,
+    LpData,
+};
 use crate::model::{FrameId, Model};
-use crate::spatial::{Force, Vec3};
+use crate::spatial::{Force, Motion, Se3, Vec3};
 
 /// The orbital robot's model and workspaces.
 #[derive(Clone, Debug)]
@@ -86,13 +90,51 @@ impl OrbitalSim {
         Ok(true)
     }
 
+    /// Sets the orbital state from a base twist (Assumption 1) and returns it as `(g_b, 𝒥)`;
+    /// the caller has checked the inputs.
+    pub fn reset_from_twist(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        g_b: &Se3,
+        v_b: &Motion,
+    ) -> Result<SpacecraftState> {
+        self.invalidate();
+        self.decouple_at(q, qd, None)?;
+        set_base_twist(&mut self.lp, g_b, v_b, qd);
+        self.snapshot(g_b, q, qd);
+        self.invalidate();
+        Ok(SpacecraftState {
+            g_b: *g_b,
+            momentum_map: self.lp.momentum_map,
+        })
+    }
+
+    /// The orbital state at `(q, q̇)` from the simulated `(g_b, 𝒥)` (eq. 8: `V_b = μ − A_l q̇`).
+    pub fn observe_momentum(&mut self, sc: &SpacecraftState, q: &[f64], qd: &[f64]) -> Result<()> {
+        if self.decouple_at(q, qd, None)? {
+            set_momentum_map(&mut self.lp, &sc.g_b, &sc.momentum_map, qd);
+            self.snapshot(&sc.g_b, q, qd);
+        }
+        Ok(())
+    }
+
+    /// The orbital state at `(q, q̇)` from a simulated base pose and twist (Hamel form).
+    pub fn observe_twist(&mut self, g_b: &Se3, v_b: &Motion, q: &[f64], qd: &[f64]) -> Result<()> {
+        if self.decouple_at(q, qd, None)? {
+            set_base_twist(&mut self.lp, g_b, v_b, qd);
+            self.snapshot(g_b, q, qd);
+        }
+        Ok(())
+    }
+
     /// Forgets the cached decoupling (after the spacecraft state changed).
     pub fn invalidate(&mut self) {
         self.cache.valid = false;
     }
 
     /// Copies the base state from `lp` and the joints into the reported state.
-    pub fn snapshot(&mut self, g_b: &crate::spatial::Se3, q: &[f64], qd: &[f64]) {
+    pub fn snapshot(&mut self, g_b: &Se3, q: &[f64], qd: &[f64]) {
         let s = &mut self.state;
         s.g_b = *g_b;
         s.v_b = self.lp.v_b;

@@ -3,7 +3,8 @@
 //! - CRBA symmetric positive definite, its columns equal to RNEA at unit accelerations minus
 //!   RNEA at zero acceleration (1e-10 relative);
 //! - ABA(RNEA(a)) = a (1e-9 relative);
-//! - frame Jacobians and their derivative against central finite differences (1e-8), and the
+//! - frame Jacobians and their derivative against central finite differences (1e-8), the
+//!   spatial Jacobian against `Ad_{g_f}` times the body one (1e-12), and the
 //!   Jacobian-free `Jᵀ F` against the Jacobian (1e-12);
 //! - `Ṁ_b` against a central finite difference of `M_b` along q̇ (1e-8);
 //! - momentum map and energy conserved when a free-floating robot is integrated with no forces
@@ -99,6 +100,13 @@ proptest! {
         };
         let fd_dj = (jac_at(&mut data, eps) - jac_at(&mut data, -eps)) * (0.5 / eps);
         assert_close("dJ vs FD of J", &rows(&dj), &rows(&fd_dj), 1e-8);
+        // The spatial Jacobian is Ad_{g_f} times the body one.
+        spatial_frame_jacobian(&model, &mut data, &q, ee).unwrap();
+        let js = data.j.clone();
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let ad = frame_pose(&model, &data, ee).ad_matrix();
+        let want = nalgebra::DMatrix::from_fn(6, model.nv(), |r, c| (0..6).map(|k| ad[(r, k)] * j[(k, c)]).sum());
+        assert_close("J_s = Ad J_b", &rows(&js), &rows(&want), 1e-12);
     }
 
     #[test]

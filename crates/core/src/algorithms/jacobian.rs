@@ -20,6 +20,34 @@ pub fn frame_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId)
     Ok(())
 }
 
+/// Spatial Jacobian of `frame` into `data.j` (6 x nv): the twist of the frame expressed in the
+/// root frame at its origin, `V^s = Ad_{g_f} V_f = J_s v`. Its joint columns are the joint axes
+/// in the root frame, `J_s,k = Ad_{g_k} S_k`; for a floating base the first six columns are the
+/// identity. Equals `Ad_{g_f}` times the body Jacobian of [`frame_jacobian`].
+pub fn spatial_frame_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+) -> Result<()> {
+    check_q(model, q)?;
+    check_frame(model, frame)?;
+    poses(model, data, q);
+    data.j.fill(0.0);
+    if model.is_floating() {
+        for c in 0..6 {
+            data.j[(c, c)] = 1.0;
+        }
+    }
+    let mut k = model.frames[frame.0].body;
+    while k > 0 {
+        let s_o = data.o_m_i[k].act_motion(&model.joints[k].subspace());
+        s_o.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
+        k = model.parents[k];
+    }
+    Ok(())
+}
+
 /// Time derivative of the body Jacobian of `frame` into `data.dj` (and the Jacobian into
 /// `data.j`).
 pub fn frame_jacobian_time_derivative(

@@ -15,7 +15,10 @@ pub mod rnea;
 pub use aba::aba;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
-pub use jacobian::{frame_jacobian, frame_jacobian_time_derivative, frame_jacobian_transpose_mul};
+pub use jacobian::{
+    frame_jacobian, frame_jacobian_time_derivative, frame_jacobian_transpose_mul,
+    spatial_frame_jacobian,
+};
 pub use kinematics::{
     forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity,
     frame_acceleration, frame_pose, frame_twist, update_frames,

@@ -12,9 +12,11 @@
 //!
 //! The external wrench `F_e` is given at the decoupling frame `{E}`, in `{E}`.
 
+use crate::algorithms::kinematics::local_poses;
+use crate::algorithms::rnea::rnea_after_poses;
 use crate::algorithms::{frame_jacobian_transpose_mul, rnea};
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{check_len, Result};
 use crate::lp::LpData;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Se3, Vec6};
@@ -32,12 +34,30 @@ pub fn theorem1_fixed(
     frame: FrameId,
     tau: &mut [f64],
 ) -> Result<()> {
-    rnea(ogfm, data, &Se3::identity(), q, qd, qdd_star)?;
+    check_len("q", q, ogfm.nq())?;
+    check_len("qd", qd, ogfm.nq())?;
+    check_len("qdd_star", qdd_star, ogfm.nq())?;
+    local_poses(ogfm, data, q);
+    theorem1_fixed_after_poses(ogfm, data, qd, qdd_star, f_e, frame, tau);
+    Ok(())
+}
+
+/// [`theorem1_fixed`] on the parent-relative poses already in `data.li_m_i` (an HLS whose
+/// facility arm has the orbital arm's kinematics reuses the orbital robot's poses).
+pub(crate) fn theorem1_fixed_after_poses(
+    ogfm: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd_star: &[f64],
+    f_e: &Force,
+    frame: FrameId,
+    tau: &mut [f64],
+) {
+    rnea_after_poses(ogfm, data, &Se3::identity(), qd, qdd_star);
     frame_jacobian_transpose_mul(ogfm, data, frame, f_e, tau);
     for (t, id) in tau.iter_mut().zip(data.tau.iter()) {
         *t = id - *t;
     }
-    Ok(())
 }
 
 /// Theorem 1 for the vehicle-manipulator, eq. (11) with i = 2, into `tau`:

@@ -222,6 +222,13 @@ impl Model {
                 name: name.to_string(),
             })
     }
+    /// True when `other` has the same joints, in the same tree, at the same placements (its
+    /// inertias may differ): then both share every parent-relative pose at the same `q`.
+    pub fn same_kinematics(&self, other: &Model) -> bool {
+        self.parents == other.parents
+            && self.joints[1..] == other.joints[1..]
+            && self.placements[1..] == other.placements[1..]
+    }
     /// Total mass of the robot.
     pub fn total_mass(&self) -> f64 {
         self.inertias.iter().map(|i| i.mass).sum()

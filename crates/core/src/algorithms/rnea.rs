@@ -32,6 +32,12 @@ pub fn rnea(
     Ok(())
 }
 
+/// [`rnea`] on parent-relative poses already in `data.li_m_i` (lengths checked by the caller).
+pub(crate) fn rnea_after_poses(model: &Model, data: &mut Data, base: &Se3, v: &[f64], a: &[f64]) {
+    velocities(model, data, v);
+    passes(model, data, v, Some(a), gravity_offset(model, base));
+}
+
 /// The velocity bias `c(q, v)` alone (no gravity, zero acceleration); result in `data.tau`.
 pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
     check_q(model, q)?;

@@ -10,16 +10,15 @@
 
 use nalgebra::DVector;
 
-use crate::data::Data;
 use crate::error::{Error, Result};
+use crate::hls::facility::FixedFacility;
 use crate::hls::orbital::OrbitalSim;
 use crate::hls::{
     check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
     Method, ObswCommand, OrbitalState,
 };
 use crate::integrate::integrate_base_twist;
-use crate::maps::theorem1_fixed;
-use crate::model::{FrameId, Model};
+use crate::model::Model;
 use crate::spatial::{Motion, Se3, Vec6};
 
 /// Which baseline.
@@ -36,9 +35,7 @@ pub enum BaselineKind {
 pub struct Baseline {
     kind: BaselineKind,
     orb: OrbitalSim,
-    ogfm: Model,
-    ogfm_data: Data,
-    ogfm_ee: FrameId,
+    facility: FixedFacility,
     g_b: Se3,
     v_b: Motion,
     config: HlsConfig,
@@ -57,9 +54,7 @@ impl Baseline {
         ee_frame: &str,
         config: HlsConfig,
     ) -> Result<Self> {
-        if ogfm.is_floating() {
-            return Err(Error::NeedsFixedBase("the baseline facility (OGFM)"));
-        }
+        let facility = FixedFacility::new(ogfm, orbital, ee_frame, "the baseline facility (OGFM)")?;
         if !(config.p1_cutoff_hz.is_finite() && config.p1_cutoff_hz > 0.0) {
             return Err(Error::OutOfRange {
                 what: "p1_cutoff_hz",
@@ -71,9 +66,7 @@ impl Baseline {
         let n = ogfm.nq();
         Ok(Self {
             kind,
-            ogfm_ee: ogfm.frame_id(ee_frame)?,
-            ogfm_data: Data::new(ogfm),
-            ogfm: ogfm.clone(),
+            facility,
             g_b: Se3::identity(),
             v_b: Motion::zero(),
             config,
@@ -117,7 +110,7 @@ impl Hls for Baseline {
     }
 
     fn nq(&self) -> usize {
-        self.ogfm.nq()
+        self.facility.model.nq()
     }
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
@@ -131,7 +124,7 @@ impl Hls for Baseline {
     }
 
     fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.ogfm, m, self.config.limit_tolerance, false)?;
+        check_measurement(&self.facility.model, m, self.config.limit_tolerance, false)?;
         self.orb.observe_twist(&self.g_b, &self.v_b, m.q, m.qd)?;
         Ok(&self.orb.state)
     }
@@ -140,17 +133,8 @@ impl Hls for Baseline {
         check_command(self.nq(), c, dt)?;
         self.observe(m)?;
         self.orb.accelerations(m.qd, c, &m.f_e);
-        let qdd = self.orb.lp.qdd.as_slice();
-        theorem1_fixed(
-            &self.ogfm,
-            &mut self.ogfm_data,
-            m.q,
-            m.qd,
-            qdd,
-            &m.f_e,
-            self.ogfm_ee,
-            self.cmd.tau.as_mut_slice(),
-        )?;
+        self.facility
+            .torques(&self.orb, m, self.cmd.tau.as_mut_slice());
         self.cmd.check_finite()?;
         let vdot_b = match self.kind {
             BaselineKind::P0 => self.orb.lp.vdot_b,

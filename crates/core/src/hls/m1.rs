@@ -4,25 +4,22 @@
 //! inertial form and the reconstruction (8), using only the measured `(q, q̇)` and `F_e`; the
 //! arm follows the orbital robot through Theorem 1, eq. (13).
 
-use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::hls::facility::FixedFacility;
 use crate::hls::orbital::OrbitalSim;
 use crate::hls::{
     check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
     Method, ObswCommand, OrbitalState,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
-use crate::maps::theorem1_fixed;
-use crate::model::{FrameId, Model};
+use crate::model::Model;
 use crate::spatial::{Motion, Se3};
 
 /// The M1 modality.
 #[derive(Clone, Debug)]
 pub struct M1 {
     orb: OrbitalSim,
-    ogfm: Model,
-    ogfm_data: Data,
-    ogfm_ee: FrameId,
+    facility: FixedFacility,
     spacecraft: SpacecraftState,
     config: HlsConfig,
     cmd: FacilityCommand,
@@ -32,14 +29,10 @@ impl M1 {
     /// An M1 HLS of the floating `orbital` robot on the fixed-base `ogfm`, with the F/T wrench
     /// measured at `ee_frame` (a frame of both models).
     pub fn new(orbital: &Model, ogfm: &Model, ee_frame: &str, config: HlsConfig) -> Result<Self> {
-        if ogfm.is_floating() {
-            return Err(Error::NeedsFixedBase("the M1 facility (OGFM)"));
-        }
+        let facility = FixedFacility::new(ogfm, orbital, ee_frame, "the M1 facility (OGFM)")?;
         let orb = OrbitalSim::new(orbital, ogfm, ee_frame)?;
         Ok(Self {
-            ogfm_ee: ogfm.frame_id(ee_frame)?,
-            ogfm_data: Data::new(ogfm),
-            ogfm: ogfm.clone(),
+            facility,
             spacecraft: SpacecraftState::default(),
             config,
             cmd: FacilityCommand::new(orb.model.nq()),
@@ -59,7 +52,7 @@ impl Hls for M1 {
     }
 
     fn nq(&self) -> usize {
-        self.ogfm.nq()
+        self.facility.model.nq()
     }
 
     fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
@@ -69,7 +62,7 @@ impl Hls for M1 {
     }
 
     fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.ogfm, m, self.config.limit_tolerance, false)?;
+        check_measurement(&self.facility.model, m, self.config.limit_tolerance, false)?;
         self.orb.observe_momentum(&self.spacecraft, m.q, m.qd)?;
         Ok(&self.orb.state)
     }
@@ -78,17 +71,8 @@ impl Hls for M1 {
         check_command(self.nq(), c, dt)?;
         self.observe(m)?;
         self.orb.accelerations(m.qd, c, &m.f_e);
-        let qdd = self.orb.lp.qdd.as_slice();
-        theorem1_fixed(
-            &self.ogfm,
-            &mut self.ogfm_data,
-            m.q,
-            m.qd,
-            qdd,
-            &m.f_e,
-            self.ogfm_ee,
-            self.cmd.tau.as_mut_slice(),
-        )?;
+        self.facility
+            .torques(&self.orb, m, self.cmd.tau.as_mut_slice());
         self.cmd.check_finite()?;
         let w_b = self.orb.base_wrench(c);
         integrate_momentum_map(&mut self.spacecraft, &self.orb.lp.v_b, &w_b, dt);

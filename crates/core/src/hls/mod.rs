@@ -15,6 +15,7 @@
 //! The orbital robot is simulated in free fall: its model's gravity is ignored.
 
 mod baselines;
+mod facility;
 mod m1;
 mod m2;
 mod m3;

@@ -130,7 +130,7 @@ pub enum Error {
     ModelMismatch(&'static str),
 }
 
-/// Result with the core's [`Error`].
+/// Result with the core's [`Error`](enum@Error).
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// Checks that `x` has length `expected`.

@@ -15,14 +15,33 @@ Contents:
   momentum, energies) and, for a floating base, the Lagrange-Poincare quantities.
 * :class:`M1`, :class:`M2`, :class:`M3`: the HLS modalities; :class:`P0`, :class:`P1`: the
   baselines. All derive from :class:`Hls`.
-* :class:`OrbhlsError`: errors reported by the core (a ``ValueError``).
+* :class:`Scenario`: the TOML scenarios of the simulated facility (``assets/scenarios``):
+  ``Scenario.from_toml(path).run(method, obsw=None, log=None, seed=None)`` runs one on the
+  simulated facility with its reference run and returns a dict with the summary (as the
+  ``orbhls`` command line's JSON) and the time series as NumPy arrays; ``obsw`` may be a
+  Python callable ``(t, state) -> (f_b_hat, tau_hat)``; ``log`` writes the MCAP log.
+* :class:`OrbhlsError`: errors reported by the core and the scenario runner (a
+  ``ValueError``); :class:`ScenarioNotFoundError`: a scenario file that cannot be read (also
+  a ``FileNotFoundError``).
 
 Array arguments accept anything NumPy converts to ``float64`` (lists, tuples, integer or
 ``float32`` arrays). A wrong shape, a non-real dtype or a NaN raises ``ValueError`` or
 ``TypeError`` naming the argument and the expected shape.
 """
 
-from ._orbhls import M1, M2, M3, P0, P1, Hls, Model, OrbhlsError, __version__
+from ._orbhls import (
+    M1,
+    M2,
+    M3,
+    P0,
+    P1,
+    Hls,
+    Model,
+    OrbhlsError,
+    Scenario,
+    ScenarioNotFoundError,
+    __version__,
+)
 
 __all__ = [
     "Hls",
@@ -33,10 +52,7 @@ __all__ = [
     "OrbhlsError",
     "P0",
     "P1",
+    "Scenario",
+    "ScenarioNotFoundError",
     "__version__",
 ]
-
-# -------------------------------------------------------------------------------------------
-# Scenario runner: ``orbhls.Scenario`` will wrap the scenario runner of crates/sim. It does
-# not exist yet; it will be imported from ._orbhls and added to __all__ here.
-# -------------------------------------------------------------------------------------------

@@ -20,7 +20,8 @@ argument and the expected shape, for example ``q: expected shape (7,), got (6,)`
 """
 
 from os import PathLike
-from typing import Any, Literal, TypedDict, final
+from pathlib import Path
+from typing import Any, Callable, Literal, TypedDict, final
 
 from typing_extensions import disjoint_base
 
@@ -41,6 +42,10 @@ class OrbhlsError(ValueError):
     floating-base (or fixed-base) model, joint positions outside their limits by more than
     the tolerance, a non-positive time step, and numerical failures (an inertia that is not
     positive definite). It is a ``ValueError``, so ``except ValueError`` catches it too.
+
+    :class:`Scenario` raises it too, with the simulator's message: for scenario files that
+    cannot be parsed or checked (naming the file and the key) and for runs that fail
+    (giving the simulated time).
     """
 
 @final
@@ -473,6 +478,264 @@ class P1(Hls):
         """Joint torques (N m, shape (nq,)); then advances the spacecraft by ``dt``."""
 
 # -------------------------------------------------------------------------------------------
-# Scenario runner: ``Scenario`` (a wrapper of the scenario runner of crates/sim) goes here.
-# It does not exist yet.
+# Scenario runner
 # -------------------------------------------------------------------------------------------
+
+class ScenarioNotFoundError(OrbhlsError, FileNotFoundError):
+    """A scenario file that does not exist or cannot be read. Both an :class:`OrbhlsError`
+    (so a ``ValueError``) and a ``FileNotFoundError``; the message names the file."""
+
+class _ObswState(_OrbitalState):
+    """The state given to a Python OBSW callback: the orbital state of
+    :meth:`Hls.observe`, plus which run it belongs to."""
+
+    run: Literal["hls", "reference"]
+    """``"hls"``: the HLS's orbital state (what the OBSW sees on the facility);
+    ``"reference"``: the reference run's exact state."""
+
+_ObswCallback = Callable[[float, _ObswState], tuple[_ArrayLike, _ArrayLike]]
+"""``(t, state) -> (f_b_hat, tau_hat)``: ``t`` the start of the control period (s), ``state``
+a :class:`_ObswState`; returns the spacecraft wrench ``f_b_hat`` ``[f; n]`` in the base
+frame (N, N m), shape (6,), and the joint torques ``tau_hat`` (N m), shape (nq,)."""
+
+class _Pair(TypedDict):
+    linear: float
+    angular: float
+
+class _Contact(TypedDict):
+    first_s: float | None
+    """Time of the first contact or push (s); ``None`` if none."""
+    duration_s: float
+    """Total time with an external wrench (s)."""
+    count: int
+    """Number of contact onsets (pushes included)."""
+    momentum_gain: _Pair
+    """``|J(end) - J(first contact)|`` (N s, N m s)."""
+
+class _Tracking(TypedDict):
+    q_max: float
+    """Joint positions, max over joints and time (rad)."""
+    base_position_max: float
+    """Spacecraft position (m)."""
+    base_rotation_max: float
+    """Spacecraft orientation, the angle of ``R_ref^T R`` (rad)."""
+    base_twist_max: float
+    """Spacecraft body twist, 6-norm (mixed m/s and rad/s)."""
+
+class _Timing(TypedDict):
+    step_median_us: float
+    """Median duration of the HLS step alone (us)."""
+    step_max_us: float
+    """Its maximum (us)."""
+
+class _ReferenceSummary(TypedDict):
+    contact: _Contact
+    momentum_drift_free: _Pair
+
+class _Limits(TypedDict):
+    torque_saturated_steps: int
+    vehicle_limited_steps: int
+
+class _Summary(TypedDict):
+    """The summary of a run: the same keys and values as the JSON written by
+    ``orbhls run SCENARIO --summary run.json``."""
+
+    scenario: str
+    method: str
+    steps: int
+    dt: float
+    """Control period (s)."""
+    momentum_drift_free: _Pair
+    """``max |J(t) - J(0)|`` of the HLS's momentum map before the first contact
+    (N s, N m s)."""
+    tracking_error: _Tracking
+    """Errors against the reference run before the first contact of either run."""
+    contact: _Contact
+    """Contacts of the HLS run (from the facility's true external wrench)."""
+    timing: _Timing
+    seed: int
+    facility_momentum_drift_free: _Pair | None
+    """Vehicle facilities: the drift of the momentum map measured on the facility; ``None``
+    on the fixed-base facility."""
+    tracking_error_total: _Tracking
+    """Errors against the reference over the whole run."""
+    reference: _ReferenceSummary
+    limits: _Limits
+    wall_time_s: float
+    """Wall time of the whole run, reference included (s)."""
+
+class _RunResult(TypedDict):
+    """The result of :meth:`Scenario.run`: a plain ``dict`` with the summary and one
+    ``float64`` array per time series (``bool`` for ``contact``, ``ref_contact``), row ``k``
+    for the control period starting at ``t[k] = k dt``; ``N = steps``, ``n = nq``.
+
+    States are those the log writes for the period: the HLS's orbital state from ``observe``
+    (what the OBSW sees), the OBSW command, the facility command, and the reference run's
+    state at the same time. Twists are ``[v; w]`` and wrenches ``[f; n]``.
+    """
+
+    summary: _Summary
+    """As the CLI's summary JSON."""
+    t: _Vector
+    """(N,): start of each control period (s)."""
+    q: _Matrix
+    """(N, n): joint positions of the HLS's orbital state, i.e. the measured joints (rad)."""
+    qd: _Matrix
+    """(N, n): joint velocities of the HLS's orbital state (rad/s)."""
+    base_pose: _Matrix
+    """(N, 4, 4): spacecraft pose ``g_b`` in the inertial frame."""
+    base_twist: _Matrix
+    """(N, 6): spacecraft body twist ``V_b`` in the base frame (m/s, rad/s)."""
+    locked_velocity: _Matrix
+    """(N, 6): locked velocity ``mu = V_b + A_l qdot``."""
+    momentum: _Matrix
+    """(N, 6): momentum map ``J``, ``[linear; angular]`` in the inertial frame (N s,
+    N m s)."""
+    tau_hat: _Matrix
+    """(N, n): the OBSW's joint torques (N m)."""
+    f_b_hat: _Matrix
+    """(N, 6): the OBSW's spacecraft wrench, base frame (N, N m)."""
+    tau: _Matrix
+    """(N, n): the facility's commanded joint torques (N m), before the plant's limits and
+    the command delay."""
+    vehicle_wrench: _Matrix
+    """(N, 6): M2: the vehicle actuation wrench (vehicle flange frame); zero otherwise."""
+    vehicle_pose: _Matrix
+    """(N, 4, 4): M3 (and P1 on a vehicle): the vehicle pose set-point (lab frame)."""
+    vehicle_twist: _Matrix
+    """(N, 6): M3: the vehicle body-twist set-point."""
+    f_e: _Matrix
+    """(N, 6): the true external (contact and push) wrench on the facility at the
+    end-effector frame, in that frame (N, N m); zero out of contact."""
+    f_e_measured: _Matrix
+    """(N, 6): the F/T reading given to the HLS (noise, bias and delay included)."""
+    contact: npt.NDArray[np.bool_]
+    """(N,): an external wrench acts on the facility."""
+    plant_q: _Matrix
+    """(N, n): the facility's true joint positions (rad)."""
+    plant_qd: _Matrix
+    """(N, n): the facility's true joint velocities (rad/s)."""
+    ref_q: _Matrix
+    """(N, n): the reference run's joint positions (rad)."""
+    ref_qd: _Matrix
+    """(N, n): the reference run's joint velocities (rad/s)."""
+    ref_base_pose: _Matrix
+    """(N, 4, 4): the reference run's spacecraft pose (inertial frame)."""
+    ref_base_twist: _Matrix
+    """(N, 6): the reference run's spacecraft body twist."""
+    ref_momentum: _Matrix
+    """(N, 6): the reference run's momentum map (inertial, linear first)."""
+    ref_f_e: _Matrix
+    """(N, 6): the external wrench on the reference robot at its end-effector frame."""
+    ref_contact: npt.NDArray[np.bool_]
+    """(N,): an external wrench acts on the reference robot."""
+
+@final
+class Scenario:
+    """A scenario of the simulated facility (the TOML files of ``assets/scenarios``, as run
+    by the ``orbhls`` command line): the orbital robot, the facility and its model errors,
+    the sensors and delays, the contacts and pushes, and the on-board software (OBSW).
+
+    Load with :meth:`from_toml`; :meth:`run` runs it on the simulated facility with its
+    reference run (the orbital robot alone in free fall, with the same OBSW, the same pushes
+    and the same client structure), the truth every run is scored against. A scenario is
+    immutable; runs may be made from several threads (each run releases the GIL).
+    """
+
+    @staticmethod
+    def from_toml(path: str | PathLike[str]) -> Scenario:
+        """Reads, parses and checks a scenario file; model paths in it are relative to its
+        folder.
+
+        Raises:
+            ScenarioNotFoundError: the file does not exist or cannot be read.
+            OrbhlsError: a TOML syntax error, an unknown key, a missing or out-of-range
+                value, a model file that cannot be loaded, or a method not available on the
+                facility; the message names the file and the key, e.g.
+                ``scenario.toml: `dt` = 0.5: must lie in [0.00001, 0.1]``.
+        """
+
+    @property
+    def name(self) -> str:
+        """The ``name`` key, or the file's stem."""
+    @property
+    def description(self) -> str:
+        """The ``description`` key (empty by default)."""
+    @property
+    def path(self) -> Path:
+        """The scenario file, as given to :meth:`from_toml`."""
+    @property
+    def facility(self) -> Literal["fixed_base", "admittance_vehicle", "impedance_vehicle"]:
+        """The facility kind (``facility.kind``)."""
+    @property
+    def methods(self) -> list[Literal["m1", "m2", "m3", "p0", "p1"]]:
+        """The methods valid on this scenario: its ``methods`` key, in that order, or every
+        method of the facility (fixed base: m1, p0, p1; admittance vehicle: m3, p1;
+        impedance vehicle: m2)."""
+    @property
+    def default_method(self) -> Literal["m1", "m2", "m3", "p0", "p1"]:
+        """The ``method`` key, or the first valid method."""
+    @property
+    def dt(self) -> float:
+        """Control period (s)."""
+    @property
+    def duration(self) -> float:
+        """Simulated duration (s)."""
+    @property
+    def steps(self) -> int:
+        """Number of control periods, ``round(duration / dt)``."""
+    @property
+    def seed(self) -> int:
+        """The ``seed`` key: the seed of every noise source when :meth:`run` gets none."""
+    @property
+    def nq(self) -> int:
+        """Number of arm joints (``n``)."""
+    @property
+    def ee_frame(self) -> str:
+        """The end-effector (F/T sensor) frame."""
+    def run(
+        self,
+        method: Literal["m1", "m2", "m3", "p0", "p1"] | None = None,
+        obsw: _ObswCallback | None = None,
+        log: str | PathLike[str] | None = None,
+        seed: int | None = None,
+    ) -> _RunResult:
+        """Runs the scenario on the simulated facility with its reference run, in lockstep.
+
+        The run is deterministic: the same scenario, method, OBSW and seed give identical
+        time series (the timing entries of the summary excepted).
+
+        Args:
+            method: the HLS method, one of :attr:`methods` (case-insensitive); ``None``:
+                :attr:`default_method`.
+            obsw: ``None`` for the scenario's OBSW, or a callable
+                ``(t, state) -> (f_b_hat, tau_hat)`` (see :data:`_ObswCallback`) that replaces
+                it in both runs: each control period it is called first with the HLS's state
+                (``state["run"] == "hls"``), whose command goes to the HLS, then with the
+                reference run's exact state (``"reference"``), so twice per period with the
+                same ``t``; a stateful controller should keep one state per ``state["run"]``.
+                ``state`` holds new arrays: ``base_pose`` (4, 4) in the inertial frame,
+                ``base_twist`` (6,) in the base frame, ``locked_velocity`` (6,), ``momentum``
+                (6,) (inertial, linear first), ``q`` and ``qd`` (n,). The GIL is held only
+                during the call. The return value must be a pair (tuple or list) of
+                array-likes of shapes (6,) and (n,) with finite entries, otherwise
+                ``ValueError`` (naming ``obsw return value`` and the expected shapes); that
+                error, or any exception raised by the callable, stops the run and propagates
+                unchanged, with a note giving the time and the run.
+            log: write the MCAP log of the run here, as ``orbhls run --out`` does: JSON
+                messages on ``/orbital_state``, ``/reference_state``, ``/obsw_command``,
+                ``/facility_command``, ``/measurement``, ``/contact``, ``/plant_state`` and
+                ``/tf`` (``foxglove.FrameTransforms``), one per channel per control period.
+            seed: seed of every noise source (an int in [0, 2**64)); ``None``: :attr:`seed`.
+
+        Returns:
+            A ``dict`` (see :class:`_RunResult`): ``result["summary"]`` and the time series
+            ``result["t"]``, ``result["q"]``, ... as NumPy arrays of ``steps`` rows.
+
+        Raises:
+            ValueError: an unknown method name.
+            OrbhlsError: a method not valid on this scenario, or the run failed (a
+                diverging simulation, an HLS error such as joints beyond their limits); the
+                message gives the simulated time.
+            OSError: the log cannot be written.
+        """

@@ -3,7 +3,12 @@
 //!
 //! - [`model::PyModel`] (`orbhls.Model`): URDF models and the rigid-body algorithms.
 //! - [`hls`] (`orbhls.M1`, `M2`, `M3`, `P0`, `P1`): the HLS modalities.
-//! - `orbhls.OrbhlsError` (a `ValueError`): errors of the core, with its message.
+//! - [`scenario::PyScenario`] (`orbhls.Scenario`): the TOML scenarios of `orbhls-sim` run on
+//!   the simulated facility, with the reference run, the summary, the time series, the MCAP
+//!   log, and optionally a Python OBSW.
+//! - `orbhls.OrbhlsError` (a `ValueError`): errors of the core and of the scenarios, with
+//!   their message; `orbhls.ScenarioNotFoundError` (also a `FileNotFoundError`): a scenario
+//!   file that cannot be read.
 //!
 //! Arguments are converted and checked (shape, dtype, finiteness) before any Rust call; the
 //! computations run with the GIL released.
@@ -14,13 +19,15 @@ use pyo3::prelude::*;
 mod convert;
 pub mod hls;
 pub mod model;
+pub mod scenario;
 
 pyo3::create_exception!(
     orbhls,
     OrbhlsError,
     pyo3::exceptions::PyValueError,
-    "An error reported by the orbhls core (URDF loading, model checks, dynamics, HLS); a \
-     subclass of ValueError whose message is the core's."
+    "An error reported by the orbhls core (URDF loading, model checks, dynamics, HLS) or by \
+     the scenario runner (scenario files, run failures); a subclass of ValueError whose \
+     message is the Rust error's."
 );
 
 /// The extension module.
@@ -36,9 +43,7 @@ fn _orbhls(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<hls::PyP0>()?;
     m.add_class::<hls::PyP1>()?;
 
-    // ---------------------------------------------------------------------------------------
-    // Scenario runner: `orbhls.Scenario` will wrap the scenario runner of crates/sim and be
-    // registered here. It does not exist yet.
-    // ---------------------------------------------------------------------------------------
+    m.add_class::<scenario::PyScenario>()?;
+    scenario::register_errors(m)?;
     Ok(())
 }

@@ -100,6 +100,20 @@ fn core_at(t: f64) -> impl Fn(orbhls_core::Error) -> SimError {
 impl Runner {
     /// Builds every part of the run at the initial state.
     pub fn new(s: &Scenario, opts: &RunOptions) -> Result<Self> {
+        let obsw = build::obsw(s).map_err(core_at(0.0))?;
+        let reference_obsw = build::obsw(s).map_err(core_at(0.0))?;
+        Self::with_obsw(s, opts, obsw, reference_obsw)
+    }
+
+    /// As [`Runner::new`], with the given OBSW instances in place of the scenario's: `obsw`
+    /// sees the HLS's orbital state, `reference_obsw` the reference run's exact state (two
+    /// instances, so that a stateful controller keeps one state per run).
+    pub fn with_obsw(
+        s: &Scenario,
+        opts: &RunOptions,
+        obsw: Box<dyn Obsw>,
+        reference_obsw: Box<dyn Obsw>,
+    ) -> Result<Self> {
         let c = &s.config;
         let method = opts.method.unwrap_or(s.default_method);
         s.check_method(method)?;
@@ -115,7 +129,6 @@ impl Runner {
         let mut sensors = Sensors::new(build::sensor_params(c), q0.len(), c.dt, seed, vehicle);
         let (w0, _) = plant.external_wrench(&env, 0.0);
         sensors.start(plant.q(), &qd0, plant.base(), &w0);
-        let reference_obsw = build::obsw(s).map_err(core_at(0.0))?;
         let reference = Reference::new(
             &s.orbital,
             ee,
@@ -144,7 +157,7 @@ impl Runner {
             meas_delay: Delay::new(c.sensors.measurement_delay, sensors.reading()),
             cmd_delay: None,
             command_delay: c.sensors.command_delay,
-            obsw: build::obsw(s).map_err(core_at(0.0))?,
+            obsw,
             out: ObswOutput::new(q0.len()),
             act: Actuation::new(q0.len(), g_b0),
             metrics: Metrics::new(s.steps(), c.dt),
@@ -185,6 +198,12 @@ impl Runner {
 
     /// Runs period `k`.
     pub fn step(&mut self, k: usize) -> Result<()> {
+        self.step_with(k, &mut |_| {})
+    }
+
+    /// Runs period `k`, showing `observer` the period's record (what the log writes) before
+    /// the plant and the reference advance.
+    pub fn step_with(&mut self, k: usize, observer: &mut dyn FnMut(&StepRecord)) -> Result<()> {
         let t = k as f64 * self.dt;
         let contact = self.control(t)?;
         self.reference.observe(&self.env, t)?;
@@ -201,21 +220,23 @@ impl Runner {
             reference: self.reference.state(),
             ref_status: ref_contact.1,
         });
+        let record = StepRecord {
+            t,
+            hls: self.hls.state(),
+            reference: self.reference.state(),
+            obsw: &self.out,
+            facility: &self.act,
+            measurement: self.meas_delay.current(),
+            contact,
+            ref_contact,
+            plant_q: self.plant.q(),
+            plant_qd: self.plant.qd(),
+            plant_base: self.plant.base(),
+            facility_momentum,
+        };
+        observer(&record);
         if let Some(log) = self.log.as_mut() {
-            log.write_step(&StepRecord {
-                t,
-                hls: self.hls.state(),
-                reference: self.reference.state(),
-                obsw: &self.out,
-                facility: &self.act,
-                measurement: self.meas_delay.current(),
-                contact,
-                ref_contact,
-                plant_q: self.plant.q(),
-                plant_qd: self.plant.qd(),
-                plant_base: self.plant.base(),
-                facility_momentum,
-            })?;
+            log.write_step(&record)?;
         }
         let d = self.command_delay;
         let delay = self
@@ -227,10 +248,20 @@ impl Runner {
     }
 
     /// Runs every period, calling `progress(k)` every 100 periods, and returns the summary.
-    pub fn run(mut self, mut progress: impl FnMut(usize)) -> Result<Summary> {
+    pub fn run(self, progress: impl FnMut(usize)) -> Result<Summary> {
+        self.run_with(progress, |_| {})
+    }
+
+    /// As [`Runner::run`], showing `observer` the record of every period (see
+    /// [`Runner::step_with`]).
+    pub fn run_with(
+        mut self,
+        mut progress: impl FnMut(usize),
+        mut observer: impl FnMut(&StepRecord),
+    ) -> Result<Summary> {
         let start = Instant::now();
         for k in 0..self.steps {
-            self.step(k)?;
+            self.step_with(k, &mut observer)?;
             if k % 100 == 0 {
                 progress(k);
             }

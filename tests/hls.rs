@@ -169,13 +169,23 @@ fn gaussian(rng: &mut Rng) -> f64 {
 /// Bound of M1 at a 1 kHz zero-order hold against the reference orbital robot at the same
 /// hold, over 2 s with a push: q 1e-3 rad, q̇ 3e-3 rad/s, g_b 1.5e-4 (rad or m), V_b 2e-4
 /// (relative to max(1, |V_b|)). The hold makes the error first order in the period (the map is
-/// exact in continuous time, tests/theorems.rs); the measured errors are printed.
+/// exact in continuous time, tests/theorems.rs); the measured errors are printed. Facility
+/// arms: the orbital arm, its links' inertias off by up to ±40 %, and its links 20 % longer.
 #[test]
 fn m1_at_1khz_zoh_tracks_the_reference_within_stated_bound() {
     let steps = 2000;
     let reference = reference_zoh(steps);
     let orbital = orbital_lwr4();
-    for (label, plant) in [("same arm", lwr4()), ("arm +-40%", perturbed_lwr4())] {
+    let mut longer = lwr4();
+    for x in longer.placements.iter_mut().skip(2) {
+        x.trans *= 1.2;
+    }
+    assert!(!orbital.same_kinematics(&longer) && orbital.same_kinematics(&lwr4()));
+    for (label, plant) in [
+        ("same arm", lwr4()),
+        ("arm +-40%", perturbed_lwr4()),
+        ("links 20% longer", longer),
+    ] {
         let mut m1 = M1::new(&orbital, &plant, "tool", HlsConfig::default()).unwrap();
         let run = run_fixed(&mut m1, &plant, steps, None);
         let mut e = [0.0f64; 4];

@@ -8,22 +8,23 @@ use crate::error::{Error, Result};
 /// triangle holds `L` (the strict upper triangle is left as it was).
 pub fn cholesky_in_place(a: &mut DMatrix<f64>, what: &'static str) -> Result<()> {
     let n = a.nrows();
+    let s = a.as_mut_slice(); // column-major: a(i, j) = s[i + j n]
     for j in 0..n {
-        let mut d = a[(j, j)];
+        let mut d = s[j + j * n];
         for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
+            d -= s[j + k * n] * s[j + k * n];
         }
         if !(d > 0.0 && d.is_finite()) {
             return Err(Error::NotPositiveDefinite(what));
         }
         let d = d.sqrt();
-        a[(j, j)] = d;
+        s[j + j * n] = d;
         for i in j + 1..n {
-            let mut s = a[(i, j)];
+            let mut v = s[i + j * n];
             for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
+                v -= s[i + k * n] * s[j + k * n];
             }
-            a[(i, j)] = s / d;
+            s[i + j * n] = v / d;
         }
     }
     Ok(())
@@ -32,19 +33,20 @@ pub fn cholesky_in_place(a: &mut DMatrix<f64>, what: &'static str) -> Result<()>
 /// Solves `L Lᵀ x = b` in place with the factor from [`cholesky_in_place`].
 pub fn cholesky_solve_in_place(l: &DMatrix<f64>, b: &mut [f64]) {
     let n = l.nrows();
+    let s = l.as_slice();
     for i in 0..n {
-        let mut s = b[i];
+        let mut v = b[i];
         for k in 0..i {
-            s -= l[(i, k)] * b[k];
+            v -= s[i + k * n] * b[k];
         }
-        b[i] = s / l[(i, i)];
+        b[i] = v / s[i + i * n];
     }
     for i in (0..n).rev() {
-        let mut s = b[i];
+        let mut v = b[i];
         for k in i + 1..n {
-            s -= l[(k, i)] * b[k];
+            v -= s[k + i * n] * b[k];
         }
-        b[i] = s / l[(i, i)];
+        b[i] = v / s[i + i * n];
     }
 }
 

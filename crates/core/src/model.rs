@@ -9,7 +9,7 @@
 //! `V_b` the base body twist, linear first, in `{B}` (NOTES.md).
 
 use crate::error::{Error, Result};
-use crate::spatial::{Inertia, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{Force, Inertia, Mat3, Motion, Se3, Vec3};
 
 /// The motion a joint allows, about or along a unit axis in the joint frame.
 ///
@@ -36,6 +36,36 @@ impl JointKind {
         match self {
             JointKind::Revolute { axis } => Motion::new(Vec3::zeros(), *axis),
             JointKind::Prismatic { axis } => Motion::new(*axis, Vec3::zeros()),
+        }
+    }
+
+    /// `S q̇`, the joint's contribution to the body twist.
+    #[inline]
+    pub fn motion(&self, qd: f64) -> Motion {
+        match self {
+            JointKind::Revolute { axis } => Motion::new(Vec3::zeros(), axis * qd),
+            JointKind::Prismatic { axis } => Motion::new(axis * qd, Vec3::zeros()),
+        }
+    }
+
+    /// `V × S q̇` (the velocity-product acceleration), without the products by zero.
+    #[inline]
+    pub fn velocity_product(&self, v: &Motion, qd: f64) -> Motion {
+        match self {
+            JointKind::Revolute { axis } => {
+                let w = axis * qd;
+                Motion::new(v.lin.cross(&w), v.ang.cross(&w))
+            }
+            JointKind::Prismatic { axis } => Motion::new(v.ang.cross(&(axis * qd)), Vec3::zeros()),
+        }
+    }
+
+    /// `Sᵀ F`, the wrench's component along the joint.
+    #[inline]
+    pub fn project(&self, f: &Force) -> f64 {
+        match self {
+            JointKind::Revolute { axis } => axis.dot(&f.ang),
+            JointKind::Prismatic { axis } => axis.dot(&f.lin),
         }
     }
 

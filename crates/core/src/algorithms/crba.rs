@@ -39,9 +39,15 @@ pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
 /// Fills `data.m` from the composite inertias.
 pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
     let floating = model.is_floating();
-    data.m.fill(0.0);
+    let nv = model.nv();
+    let m = data.m.as_mut_slice(); // column-major: M(r, c) = m[r + c nv]
+    m.fill(0.0);
     if floating {
-        data.m.fixed_view_mut::<6, 6>(0, 0).copy_from(&data.m_b);
+        for c in 0..6 {
+            for r in 0..6 {
+                m[r + c * nv] = data.m_b[(r, c)];
+            }
+        }
     }
     for i in 1..model.nbodies() {
         let col = model.v_index(i);
@@ -50,15 +56,15 @@ pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
         while k > 0 {
             let row = model.v_index(k);
             let mij = data.s_o[k].dot(&f);
-            data.m[(row, col)] = mij;
-            data.m[(col, row)] = mij;
+            m[row + col * nv] = mij;
+            m[col + row * nv] = mij;
             k = model.parents[k];
         }
         if floating {
             let fv = f.to_vec6();
             for r in 0..6 {
-                data.m[(r, col)] = fv[r];
-                data.m[(col, r)] = fv[r];
+                m[r + col * nv] = fv[r];
+                m[col + r * nv] = fv[r];
             }
         }
     }

@@ -121,7 +121,7 @@ pub fn frame_jacobian_transpose_mul(
     let mut w = fr.placement.act_force(f);
     let mut k = fr.body;
     while k > 0 {
-        tau[k - 1] = model.joints[k].subspace().dot(&w);
+        tau[k - 1] = model.joints[k].project(&w);
         w = data.li_m_i[k].act_force(&w);
         k = model.parents[k];
     }

@@ -87,9 +87,8 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.v[0] = base_motion(model, v);
     for i in 1..model.nbodies() {
-        let s = model.joints[i].subspace();
-        data.v[i] =
-            data.li_m_i[i].act_inv_motion(&data.v[model.parents[i]]) + s * v[model.v_index(i)];
+        let vp = data.li_m_i[i].act_inv_motion(&data.v[model.parents[i]]);
+        data.v[i] = vp + model.joints[i].motion(v[model.v_index(i)]);
     }
 }
 

@@ -72,10 +72,10 @@ pub(crate) fn passes(
     data.f[0] = body_wrench(model, data, 0);
     for i in 1..nb {
         let k = model.v_index(i);
-        let s = model.joints[i].subspace();
+        let joint = &model.joints[i];
         let ap = data.li_m_i[i].act_inv_motion(&data.a[model.parents[i]]);
         let qdd = a.map_or(0.0, |a| a[k]);
-        data.a[i] = ap + s * qdd + data.v[i].cross_motion(&(s * v[k]));
+        data.a[i] = ap + joint.motion(qdd) + joint.velocity_product(&data.v[i], v[k]);
         data.f[i] = body_wrench(model, data, i);
     }
     backward(model, data);
@@ -104,7 +104,7 @@ fn body_wrench(model: &Model, data: &Data, i: usize) -> crate::spatial::Force {
 fn backward(model: &Model, data: &mut Data) {
     for i in (1..model.nbodies()).rev() {
         let k = model.v_index(i);
-        data.tau[k] = model.joints[i].subspace().dot(&data.f[i]);
+        data.tau[k] = model.joints[i].project(&data.f[i]);
         let fp = data.li_m_i[i].act_force(&data.f[i]);
         data.f[model.parents[i]] += fp;
     }

@@ -10,19 +10,17 @@ use crate::model::Model;
 /// 6.., as left by the decoupling) and `lp.m_bq`, `lp.a_l`.
 pub fn reduced_inertia(model: &Model, data: &Data, lp: &mut LpData) -> Result<()> {
     let n = model.nq();
-    for r in 0..n {
-        for c in 0..n {
-            let mut s = data.m[(r + 6, c + 6)];
-            for k in 0..6 {
-                s -= lp.m_bq[(k, r)] * lp.a_l[(k, c)];
-            }
-            lp.lambda_q[(r, c)] = s;
-        }
-    }
-    // Exactly symmetric: average the two triangles.
-    for r in 0..n {
-        for c in r + 1..n {
-            let s = 0.5 * (lp.lambda_q[(r, c)] + lp.lambda_q[(c, r)]);
+    let nv = n + 6;
+    let m = data.m.as_slice();
+    let (m_bq, a_l) = (lp.m_bq.as_slice(), lp.a_l.as_slice());
+    // Column-major storage: column c of a 6 x n block is [6c, 6c + 6). Λ_q is symmetric by
+    // construction (M_bqᵀ M_b⁻¹ M_bq); the lower triangle is computed and mirrored.
+    for c in 0..n {
+        let a_c = &a_l[6 * c..6 * c + 6];
+        for r in c..n {
+            let b_r = &m_bq[6 * r..6 * r + 6];
+            let coupling: f64 = b_r.iter().zip(a_c).map(|(b, a)| b * a).sum();
+            let s = m[(c + 6) * nv + r + 6] - coupling;
             lp.lambda_q[(r, c)] = s;
             lp.lambda_q[(c, r)] = s;
         }

@@ -15,6 +15,9 @@ Contents:
   momentum, energies) and, for a floating base, the Lagrange-Poincare quantities.
 * :class:`M1`, :class:`M2`, :class:`M3`: the HLS modalities; :class:`P0`, :class:`P1`: the
   baselines. All derive from :class:`Hls`.
+* :class:`Supervisor`: the safety supervisor around a modality: the same ``observe``,
+  ``step`` and ``reset``, a safe command on a fault, and the latched ``fault`` (``None`` or a
+  dict).
 * :class:`Scenario`: the TOML scenarios of the simulated facility (``assets/scenarios``):
   ``Scenario.from_toml(path).run(method, obsw=None, log=None, seed=None)`` runs one on the
   simulated facility with its reference run and returns a dict with the summary (as the
@@ -40,6 +43,7 @@ from ._orbhls import (
     OrbhlsError,
     Scenario,
     ScenarioNotFoundError,
+    Supervisor,
     __version__,
 )
 
@@ -54,5 +58,6 @@ __all__ = [
     "P1",
     "Scenario",
     "ScenarioNotFoundError",
+    "Supervisor",
     "__version__",
 ]

@@ -739,3 +739,113 @@ class Scenario:
                 message gives the simulated time.
             OSError: the log cannot be written.
         """
+
+class _Fault(TypedDict):
+    """A fault latched by :class:`Supervisor`."""
+
+    quantity: str
+    """Short name: ``"q"``, ``"qd"``, ``"tau"``, ``"tau_rate"``, ``"momentum_jump"``,
+    ``"period"``, ``"timestamp"``, ``"vehicle_position"``, ..."""
+    description: str
+    """The quantity in words."""
+    index: int | None
+    """Joint or axis, where relevant."""
+    value: float
+    """The offending value (NaN for a non-finite input)."""
+    limit: float
+    """The limit it crossed (NaN where none)."""
+    message: str
+    """The fault in a sentence."""
+
+@final
+class Supervisor:
+    """The safety supervisor around a modality, with the same ``observe``, ``step`` and
+    ``reset``.
+
+    Each period it checks the inputs (timestamps when ``t`` is given, the period ``dt``, NaN,
+    measured joints against the URDF position and velocity limits with margins, the vehicle's
+    workspace box and speed) and the wrapped modality's command (NaN, torque limits, torque
+    rate, vehicle set-points, the momentum-map jump beyond the applied wrench). On a fault it
+    latches and ``step`` returns a safe command in the same period: the arm holds against
+    gravity with damping, ``g(q) - D qd``, clamped to the torque limits (zero torque when
+    ``q`` is not finite); a vehicle holds its last valid measured pose with zero twist.
+    ``fault`` is then a dict until ``clear_fault`` or ``reset`` clears it, which they do only
+    once the condition has gone (``OrbhlsError`` otherwise). The wrapped ``hls`` should not be
+    stepped directly afterwards.
+    """
+
+    def __init__(
+        self,
+        hls: Hls,
+        orbital: Model,
+        facility: Model,
+        ee_frame: str,
+        *,
+        position_margin: float = 0.0,
+        velocity_scale: float = 1.0,
+        torque_scale: float = 1.0,
+        torque_rate_limit: float = 1e4,
+        workspace_min: _ArrayLike | None = None,
+        workspace_max: _ArrayLike | None = None,
+        vehicle_speed_limit: float = 1.0,
+        vehicle_angular_speed_limit: float = 1.0,
+        vehicle_setpoint_rate_limit: float = 2.0,
+        momentum_jump_tol: float = 1.0,
+        max_period: float = 0.01,
+        damping: _ArrayLike | None = None,
+        vehicle_damping: _ArrayLike | None = None,
+    ) -> None: ...
+    def reset(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        base_pose: _ArrayLike | None = None,
+        base_twist: _ArrayLike | None = None,
+    ) -> None:
+        """Resets the wrapped modality and clears the fault, if the state passes the checks."""
+    def observe(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        f_e: _ArrayLike | None = None,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+    ) -> _OrbitalState:
+        """The wrapped modality's observation; raises ``OrbhlsError`` when a check fails or
+        while a fault is latched."""
+    def step(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau_hat: _ArrayLike,
+        f_b_hat: _ArrayLike | None = None,
+        f_e: _ArrayLike | None = None,
+        dt: float = 1e-3,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+        t: float | None = None,
+    ) -> Any:
+        """The command as :meth:`Hls.step` returns it, or the safe command on a fault; never
+        raises on a fault. ``t``: the measurement timestamp (s)."""
+    def clear_fault(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        f_e: _ArrayLike | None = None,
+        vehicle_pose: _ArrayLike | None = None,
+        vehicle_twist: _ArrayLike | None = None,
+        t: float | None = None,
+    ) -> None:
+        """Clears the fault if the measurement passes every input check."""
+    @property
+    def fault(self) -> _Fault | None:
+        """The latched fault, or ``None``."""
+    @property
+    def damping(self) -> _Vector:
+        """The joint damping ``D`` of the safe hold (N m s/rad)."""
+    @property
+    def method(self) -> Literal["m1", "m2", "m3", "p0", "p1"]:
+        """The wrapped modality."""
+    @property
+    def nq(self) -> int:
+        """Number of arm joints."""

@@ -128,6 +128,22 @@ pub enum Error {
     /// Two models that must match do not.
     #[error("models do not match: {0}")]
     ModelMismatch(&'static str),
+    /// The safety supervisor refused to clear its fault: the condition still holds.
+    #[error("cannot clear the safety fault: {quantity} [{index}] = {value} is still beyond its limit {limit}")]
+    SafetyFaultPersists {
+        /// The quantity (its description).
+        quantity: &'static str,
+        /// Its index (0 where none).
+        index: usize,
+        /// Its current value.
+        value: f64,
+        /// The limit it crosses (NaN where none).
+        limit: f64,
+    },
+    /// The safety supervisor has latched a fault: only the safe command is given until it is
+    /// cleared.
+    #[error("the safety supervisor has latched a fault on the {0}")]
+    SafetyLatched(&'static str),
 }
 
 /// Result with the core's [`Error`](enum@Error).

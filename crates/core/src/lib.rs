@@ -22,6 +22,7 @@ pub mod linalg;
 pub mod lp;
 pub mod maps;
 pub mod model;
+pub mod safety;
 pub mod spatial;
 pub mod urdf;
 

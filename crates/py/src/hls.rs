@@ -1,6 +1,6 @@
 //! The HLS modalities `orbhls.M1`, `M2`, `M3`, `P0`, `P1`, on a common base class `Hls`.
 
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use orbhls_core::hls::{
     Baseline, BaselineKind, FacilityCommand, Hls, HlsConfig, Measurement, Method, ObswCommand,
@@ -109,7 +109,7 @@ impl Inputs {
 /// command for the period starting now, then advances the simulated spacecraft by ``dt``.
 #[pyclass(name = "Hls", module = "orbhls", subclass, frozen)]
 pub struct PyHls {
-    inner: Mutex<Box<dyn Hls + Send>>,
+    inner: Arc<Mutex<Box<dyn Hls + Send>>>,
     method: Method,
     nq: usize,
 }
@@ -119,8 +119,13 @@ impl PyHls {
         Self {
             method: hls.method(),
             nq: hls.nq(),
-            inner: Mutex::new(hls),
+            inner: Arc::new(Mutex::new(hls)),
         }
+    }
+
+    /// The wrapped modality, shared (the safety supervisor wraps it).
+    pub(crate) fn shared(&self) -> Arc<Mutex<Box<dyn Hls + Send>>> {
+        Arc::clone(&self.inner)
     }
 
     fn lock(&self) -> MutexGuard<'_, Box<dyn Hls + Send>> {

@@ -3,6 +3,7 @@
 //!
 //! - [`model::PyModel`] (`orbhls.Model`): URDF models and the rigid-body algorithms.
 //! - [`hls`] (`orbhls.M1`, `M2`, `M3`, `P0`, `P1`): the HLS modalities.
+//! - [`safety::PySupervisor`] (`orbhls.Supervisor`): the safety supervisor around a modality.
 //! - [`scenario::PyScenario`] (`orbhls.Scenario`): the TOML scenarios of `orbhls-sim` run on
 //!   the simulated facility, with the reference run, the summary, the time series, the MCAP
 //!   log, and optionally a Python OBSW.
@@ -19,6 +20,7 @@ use pyo3::prelude::*;
 mod convert;
 pub mod hls;
 pub mod model;
+pub mod safety;
 pub mod scenario;
 
 pyo3::create_exception!(
@@ -42,6 +44,7 @@ fn _orbhls(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<hls::PyM3>()?;
     m.add_class::<hls::PyP0>()?;
     m.add_class::<hls::PyP1>()?;
+    m.add_class::<safety::PySupervisor>()?;
 
     m.add_class::<scenario::PyScenario>()?;
     scenario::register_errors(m)?;

@@ -447,6 +447,7 @@ impl PyScenario {
             method: Some(method),
             seed,
             mcap,
+            deterministic: false,
         };
         let outcome = py.detach(|| {
             let runner = match callbacks {

@@ -8,6 +8,10 @@
 //! joints and vehicle, and the momentum map measured on it) and `/tf`
 //! (`foxglove.FrameTransforms`: the HLS's spacecraft and arm under `hls/`, the reference under
 //! `reference/`, the facility under `facility/`, all from the frame `world`).
+//!
+//! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
+//! `orbhls.SafetyFault`: `t`, `quantity`, `index`, `value`, `limit`, `message`) with one
+//! message per fault, stamped with the period in which it was detected.
 
 mod messages;
 mod schemas;
@@ -23,6 +27,7 @@ use mcap::{WriteOptions, Writer};
 use serde::Serialize;
 
 use crate::error::{Result, SimError};
+use crate::metrics::FaultRecord;
 pub use messages::StepRecord;
 pub use tf::TransformTree;
 
@@ -38,6 +43,9 @@ pub const TOPICS: [&str; 8] = [
     "/tf",
 ];
 
+/// The channel of the safety supervisor's faults (created at the first fault).
+pub const FAULT_TOPIC: &str = "/safety/fault";
+
 /// An open MCAP log.
 pub struct McapLog {
     writer: Writer<BufWriter<File>>,
@@ -46,6 +54,7 @@ pub struct McapLog {
     sequence: u32,
     buf: Vec<u8>,
     tf: TransformTree,
+    fault_channel: Option<u16>,
 }
 
 fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
@@ -92,6 +101,7 @@ impl McapLog {
             sequence: 0,
             buf: Vec::with_capacity(16 * 1024),
             tf,
+            fault_channel: None,
         })
     }
 
@@ -134,6 +144,41 @@ impl McapLog {
             .map_err(|e| output_error(&self.path, e))?;
         self.sequence = self.sequence.wrapping_add(1);
         Ok(())
+    }
+
+    /// Writes a fault of the safety supervisor on [`FAULT_TOPIC`], and flushes the file so
+    /// that everything up to the fault is on disk.
+    pub fn write_fault(&mut self, f: &FaultRecord) -> Result<()> {
+        let channel = match self.fault_channel {
+            Some(c) => c,
+            None => {
+                let data = serde_json::to_vec(&schemas::fault())
+                    .map_err(|e| output_error(&self.path, e))?;
+                let sid = self
+                    .writer
+                    .add_schema("orbhls.SafetyFault", "jsonschema", &data)
+                    .map_err(|e| output_error(&self.path, e))?;
+                let c = self
+                    .writer
+                    .add_channel(sid, FAULT_TOPIC, "json", &BTreeMap::new())
+                    .map_err(|e| output_error(&self.path, e))?;
+                self.fault_channel = Some(c);
+                c
+            }
+        };
+        let t_ns = (f.t * 1e9).round() as u64;
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, f).map_err(|e| output_error(&self.path, e))?;
+        let header = MessageHeader {
+            channel_id: channel,
+            sequence: self.sequence,
+            log_time: t_ns,
+            publish_time: t_ns,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buf)
+            .map_err(|e| output_error(&self.path, e))?;
+        self.writer.flush().map_err(|e| output_error(&self.path, e))
     }
 
     /// Writes the summary section and closes the file.

@@ -1,11 +1,13 @@
 //! `orbhls`: run HLS scenarios on the simulated facility.
 //!
 //! ```text
-//! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N]
-//! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json]
+//! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N] [--deterministic]
+//! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json] [--deterministic]
 //! ```
 //!
-//! Exit codes: 0 success, 2 usage or configuration error, 1 run failure.
+//! Exit codes: 0 success, 2 usage or configuration error, 1 run failure, 3 safety fault (the
+//! supervisor latched a fault and the run stopped after that period; the summary lists it and
+//! the MCAP log is complete up to it).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -21,8 +23,11 @@ use orbhls_sim::{scenario, SimError};
 mod table;
 
 /// Hardware-in-the-loop simulation of orbital robots on simulated facility manipulators.
+///
+/// Exit codes: 0 success, 1 run failure, 2 usage or configuration error, 3 safety fault (the
+/// run stopped at the fault; the summary lists it and the MCAP log is complete up to it).
 #[derive(Parser, Debug)]
-#[command(name = "orbhls", version, about)]
+#[command(name = "orbhls", version, about, long_about)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -46,6 +51,10 @@ enum Command {
         /// Seed of the noise (default: the scenario's).
         #[arg(long)]
         seed: Option<u64>,
+        /// Zero the wall-clock fields of the summary (`timing`, `wall_time_s`): the same
+        /// scenario and seed then give byte-identical summaries and logs.
+        #[arg(long)]
+        deterministic: bool,
     },
     /// Run one scenario with several methods and compare them side by side.
     Compare {
@@ -60,8 +69,14 @@ enum Command {
         /// Write the summaries as a JSON array.
         #[arg(long)]
         summary: Option<PathBuf>,
+        /// Zero the wall-clock fields of the summaries (`timing`, `wall_time_s`).
+        #[arg(long)]
+        deterministic: bool,
     },
 }
+
+/// Exit code of a run stopped by a safety fault.
+const EXIT_SAFETY_FAULT: u8 = 3;
 
 fn parse_method(s: &str) -> Result<Method, String> {
     Method::parse(s).ok_or_else(|| format!("unknown method `{s}` (m1, m2, m3, p0, p1)"))
@@ -76,16 +91,19 @@ fn main() -> ExitCode {
             out,
             summary,
             seed,
-        } => run(&scenario, method, out, summary, seed),
+            deterministic,
+        } => run(&scenario, method, out, summary, seed, deterministic),
         Command::Compare {
             scenario,
             methods,
             seed,
             summary,
-        } => compare(&scenario, methods, seed, summary),
+            deterministic,
+        } => compare(&scenario, methods, seed, summary, deterministic),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::from(EXIT_SAFETY_FAULT),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(if e.is_config() { 2 } else { 1 })
@@ -127,25 +145,38 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), SimError
     std::fs::write(path, text + "\n").map_err(|e| err(e.to_string()))
 }
 
+/// Reports the faults of a run on stderr; returns whether there was one.
+fn report_faults(summary: &Summary) -> bool {
+    for f in &summary.faults {
+        eprintln!(
+            "safety fault: {} {} at t = {:.4} s: {}; the run stopped after this period with the safe command (exit code {EXIT_SAFETY_FAULT})",
+            summary.scenario, summary.method, f.t, f.message
+        );
+    }
+    !summary.faults.is_empty()
+}
+
 fn run(
     path: &Path,
     method: Option<Method>,
     out: Option<PathBuf>,
     summary_path: Option<PathBuf>,
     seed: Option<u64>,
-) -> Result<(), SimError> {
+    deterministic: bool,
+) -> Result<bool, SimError> {
     let s = scenario::load(path)?;
     let opts = RunOptions {
         method,
         seed,
         mcap: out,
+        deterministic,
     };
     let summary = run_with_progress(&s, &opts)?;
     print!("{}", table::single(&summary));
     if let Some(p) = summary_path {
         write_json(&p, &summary)?;
     }
-    Ok(())
+    Ok(report_faults(&summary))
 }
 
 fn compare(
@@ -153,7 +184,8 @@ fn compare(
     methods: Vec<Method>,
     seed: Option<u64>,
     summary_path: Option<PathBuf>,
-) -> Result<(), SimError> {
+    deterministic: bool,
+) -> Result<bool, SimError> {
     let s = scenario::load(path)?;
     let methods = if methods.is_empty() {
         s.methods.clone()
@@ -169,6 +201,7 @@ fn compare(
             method: Some(m),
             seed,
             mcap: None,
+            deterministic,
         };
         summaries.push(run_with_progress(&s, &opts)?);
     }
@@ -176,5 +209,9 @@ fn compare(
     if let Some(p) = summary_path {
         write_json(&p, &summaries)?;
     }
-    Ok(())
+    let mut faulted = false;
+    for s in &summaries {
+        faulted |= report_faults(s);
+    }
+    Ok(faulted)
 }

@@ -131,6 +131,50 @@ pub struct Summary {
     pub limits: Limits,
     /// Wall time of the whole run, reference included (s).
     pub wall_time_s: f64,
+    /// Faults latched by the safety supervisor (the run ends at the first); in the JSON only
+    /// when there is one, so that the summary of a nominal run keeps its keys.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultRecord>,
+}
+
+impl Summary {
+    /// Zeroes the wall-clock fields (`timing`, `wall_time_s`), the only ones that differ
+    /// between two runs with the same seed.
+    pub fn clear_wall_clock(&mut self) {
+        self.timing = Timing::default();
+        self.wall_time_s = 0.0;
+    }
+}
+
+/// A fault of the safety supervisor, as the summary and the log give it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FaultRecord {
+    /// Simulated time of the period in which it was detected (s).
+    pub t: f64,
+    /// The quantity's short name (`q`, `tau`, `momentum_jump`, …).
+    pub quantity: String,
+    /// Its index (joint, axis), where relevant.
+    pub index: Option<usize>,
+    /// The offending value (null in JSON when not finite).
+    pub value: f64,
+    /// The limit it crossed (null in JSON where none).
+    pub limit: f64,
+    /// The fault in a sentence.
+    pub message: String,
+}
+
+impl FaultRecord {
+    /// The record of `fault` detected at `t`.
+    pub fn new(t: f64, fault: &orbhls_core::safety::Fault) -> Self {
+        Self {
+            t,
+            quantity: fault.quantity().name().to_string(),
+            index: fault.index(),
+            value: fault.value(),
+            limit: fault.limit(),
+            message: fault.to_string(),
+        }
+    }
 }
 
 /// Momentum and contact bookkeeping of one trajectory.
@@ -294,6 +338,7 @@ impl Metrics {
             },
             limits,
             wall_time_s,
+            faults: Vec::new(),
         }
     }
 }

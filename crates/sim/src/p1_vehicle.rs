@@ -198,7 +198,15 @@ impl Hls for P1Vehicle {
             self.cmd.tau.as_mut_slice(),
         )?;
         check_finite("facility command tau", self.cmd.tau.as_slice())?;
-        integrate_base_twist(&mut self.g_b, &mut self.v_b, &vdot, dt);
+        let (mut g_b, mut v_b) = (self.g_b, self.v_b);
+        integrate_base_twist(&mut g_b, &mut v_b, &vdot, dt);
+        if !(g_b.is_finite() && v_b.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "vehicle set-point",
+                index: 0,
+            });
+        }
+        (self.g_b, self.v_b) = (g_b, v_b);
         self.cmd.vehicle_pose = self.g_b;
         self.cmd.vehicle_twist = self.v_b;
         self.qdd_filtered.copy_from_slice(&self.qdd_next);

@@ -5,23 +5,33 @@
 //! OBSW, `step` gives the facility command (timed alone); the command goes through the
 //! command delay to the plant, which is integrated over the period; the reference orbital
 //! robot advances with its own OBSW on its exact state. Metrics and the log see every period.
+//!
+//! The HLS runs under the safety [`Supervisor`] (limits from the scenario's `[safety]`
+//! table). A fault ends the run after the period in which it was detected: that period's
+//! record (with the safe command) and the fault (channel `/safety/fault`) are logged, the log
+//! is finished, and the summary lists the fault. `[[fault]]` entries of the scenario inject
+//! faults (NaN in the measurement, a torque spike, a stale timestamp) to test this path.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use orbhls_core::hls::{Hls, Method};
+use orbhls_core::hls::Method;
+use orbhls_core::hls::{FacilityCommand, Hls, Measurement, ObswCommand, OrbitalState};
 use orbhls_core::lp::{decouple, set_base_twist, LpData};
+use orbhls_core::safety::Supervisor;
 use orbhls_core::spatial::Vec3;
+use orbhls_core::spatial::{Motion, Se3};
 use orbhls_core::{Data, Force, FrameId, Model};
 
 use crate::contact::Environment;
 use crate::error::{Result, SimError};
 use crate::log::{McapLog, StepRecord, TransformTree};
-use crate::metrics::{Limits, Metrics, Sample, Summary};
+use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
 use crate::plant::{Actuation, Plant};
 use crate::reference::Reference;
+use crate::scenario::config::{FaultInjection, FaultKind};
 use crate::scenario::{build, Scenario};
 use crate::sensors::{Delay, Reading, Sensors};
 
@@ -34,6 +44,38 @@ pub struct RunOptions {
     pub seed: Option<u64>,
     /// Write an MCAP log here.
     pub mcap: Option<PathBuf>,
+    /// Leave the wall-clock fields of the summary (`timing`, `wall_time_s`) at zero, so that
+    /// two runs with the same seed give identical summaries.
+    pub deterministic: bool,
+}
+
+/// A boxed modality as an [`Hls`] (for the supervisor).
+pub struct DynHls(pub Box<dyn Hls>);
+
+impl Hls for DynHls {
+    fn method(&self) -> Method {
+        self.0.method()
+    }
+    fn nq(&self) -> usize {
+        self.0.nq()
+    }
+    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> orbhls_core::Result<()> {
+        self.0.reset(q, qd, g_b, v_b)
+    }
+    fn observe(&mut self, m: &Measurement) -> orbhls_core::Result<&OrbitalState> {
+        self.0.observe(m)
+    }
+    fn step(
+        &mut self,
+        m: &Measurement,
+        c: &ObswCommand,
+        dt: f64,
+    ) -> orbhls_core::Result<&FacilityCommand> {
+        self.0.step(m, c, dt)
+    }
+    fn state(&self) -> &OrbitalState {
+        self.0.state()
+    }
 }
 
 /// The momentum map measured on a vehicle facility: the orbital robot's `𝒥` at the measured
@@ -83,7 +125,7 @@ pub struct Runner {
     meas_delay: Delay<Reading>,
     cmd_delay: Option<Delay<Actuation>>,
     command_delay: usize,
-    hls: Box<dyn Hls>,
+    hls: Supervisor<DynHls>,
     obsw: Box<dyn Obsw>,
     out: ObswOutput,
     act: Actuation,
@@ -91,6 +133,13 @@ pub struct Runner {
     metrics: Metrics,
     facility_momentum: FacilityMomentum,
     log: Option<McapLog>,
+    injections: Vec<FaultInjection>,
+    measurement_delay: usize,
+    q_buf: Vec<f64>,
+    tau_buf: Vec<f64>,
+    last_stamp: f64,
+    faults: Vec<FaultRecord>,
+    deterministic: bool,
 }
 
 fn core_at(t: f64) -> impl Fn(orbhls_core::Error) -> SimError {
@@ -123,7 +172,11 @@ impl Runner {
         let ee = c.orbital.ee_frame.as_str();
         let env = build::environment(c);
         let mut plant = build::plant(s).map_err(core_at(0.0))?;
-        let mut hls = build::hls(s, method).map_err(core_at(0.0))?;
+        let inner = DynHls(build::hls(s, method).map_err(core_at(0.0))?);
+        let mut hls = Supervisor::new(inner, &s.orbital, &s.facility, ee, build::safety_config(c))
+            .map_err(|e| {
+                SimError::config(s.path.display().to_string(), format!("`safety`: {e}"))
+            })?;
         hls.reset(q0, &qd0, &g_b0, &v_b0).map_err(core_at(0.0))?;
         let vehicle = plant.base().is_some();
         let mut sensors = Sensors::new(build::sensor_params(c), q0.len(), c.dt, seed, vehicle);
@@ -168,6 +221,13 @@ impl Runner {
             hls,
             reference,
             log,
+            injections: c.faults.clone(),
+            measurement_delay: c.sensors.measurement_delay,
+            q_buf: vec![0.0; q0.len()],
+            tau_buf: vec![0.0; q0.len()],
+            last_stamp: f64::NEG_INFINITY,
+            faults: Vec::new(),
+            deterministic: opts.deterministic,
         })
     }
 
@@ -176,36 +236,81 @@ impl Runner {
         self.steps
     }
 
-    /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed step.
-    fn control(&mut self, t: f64) -> Result<(Force, crate::contact::ContactStatus)> {
-        let (w, status) = self.plant.external_wrench(&self.env, t);
-        let reading = self.sensors.sample(self.plant.q(), self.plant.base(), &w);
-        let m = self.meas_delay.push(reading).measurement();
-        let state = self.hls.observe(&m).map_err(core_at(t))?;
-        self.obsw
-            .command(t, state, &mut self.out)
-            .map_err(core_at(t))?;
-        let start = Instant::now();
-        let cmd = self
-            .hls
-            .step(&m, &self.out.command(), self.dt)
-            .map_err(core_at(t))?;
-        let us = start.elapsed().as_secs_f64() * 1e6;
-        self.metrics.step_time(us);
-        self.act.copy_from_command(cmd);
-        Ok((w, status))
+    /// The faults injected in period `k`.
+    fn injected(&self, k: usize, kind: FaultKind) -> Option<&FaultInjection> {
+        self.injections
+            .iter()
+            .find(|f| f.kind == kind && (f.t / self.dt).round() as usize == k)
     }
 
-    /// Runs period `k`.
-    pub fn step(&mut self, k: usize) -> Result<()> {
+    /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed supervised step.
+    /// Returns the contact and whether a fault was detected in this period.
+    fn control(
+        &mut self,
+        k: usize,
+        t: f64,
+    ) -> Result<((Force, crate::contact::ContactStatus), bool)> {
+        // The measurement was taken `measurement_delay` periods ago.
+        let mut stamp = t - self.measurement_delay as f64 * self.dt;
+        let nan = self.injected(k, FaultKind::NanMeasurement).map(|f| f.joint);
+        let spike = self
+            .injected(k, FaultKind::TorqueSpike)
+            .map(|f| (f.joint, f.value));
+        if self.injected(k, FaultKind::StaleTimestamp).is_some() {
+            stamp = self.last_stamp;
+        }
+        let (w, status) = self.plant.external_wrench(&self.env, t);
+        let reading = self.sensors.sample(self.plant.q(), self.plant.base(), &w);
+        let delayed = self.meas_delay.push(reading);
+        let mut m = delayed.measurement();
+        if let Some(j) = nan {
+            self.q_buf.copy_from_slice(m.q);
+            self.q_buf[j] = f64::NAN;
+            m.q = &self.q_buf;
+        }
+        if let Ok(state) = self.hls.observe(&m) {
+            self.obsw
+                .command(t, state, &mut self.out)
+                .map_err(core_at(t))?;
+        }
+        self.tau_buf.copy_from_slice(&self.out.tau_hat);
+        if let Some((j, v)) = spike {
+            self.tau_buf[j] += v;
+        }
+        let c = ObswCommand {
+            tau_hat: &self.tau_buf,
+            f_b_hat: self.out.f_b_hat,
+        };
+        let start = Instant::now();
+        let step = self.hls.step_at(stamp, &m, &c, self.dt);
+        let us = start.elapsed().as_secs_f64() * 1e6;
+        self.metrics.step_time(us);
+        self.act.copy_from_command(step.command);
+        let new_fault = step.new_fault;
+        if let (true, Some(f)) = (new_fault, step.fault) {
+            self.faults.push(FaultRecord::new(t, f));
+        }
+        self.last_stamp = stamp;
+        Ok(((w, status), new_fault))
+    }
+
+    /// The faults detected so far.
+    pub fn faults(&self) -> &[FaultRecord] {
+        &self.faults
+    }
+
+    /// Runs period `k`; returns whether the safety supervisor latched a fault in it.
+    pub fn step(&mut self, k: usize) -> Result<bool> {
         self.step_with(k, &mut |_| {})
     }
 
     /// Runs period `k`, showing `observer` the period's record (what the log writes) before
-    /// the plant and the reference advance.
-    pub fn step_with(&mut self, k: usize, observer: &mut dyn FnMut(&StepRecord)) -> Result<()> {
+    /// the plant and the reference advance; returns whether the safety supervisor latched a
+    /// fault in this period (then the fault is logged and the plant advances under the safe
+    /// command).
+    pub fn step_with(&mut self, k: usize, observer: &mut dyn FnMut(&StepRecord)) -> Result<bool> {
         let t = k as f64 * self.dt;
-        let contact = self.control(t)?;
+        let (contact, new_fault) = self.control(k, t)?;
         self.reference.observe(&self.env, t)?;
         let facility_momentum = self
             .facility_momentum
@@ -237,6 +342,9 @@ impl Runner {
         observer(&record);
         if let Some(log) = self.log.as_mut() {
             log.write_step(&record)?;
+            if let (true, Some(f)) = (new_fault, self.faults.last()) {
+                log.write_fault(f)?;
+            }
         }
         let d = self.command_delay;
         let delay = self
@@ -244,10 +352,13 @@ impl Runner {
             .get_or_insert_with(|| Delay::new(d, &self.act));
         let applied = delay.push(&self.act);
         self.plant.advance(applied, &self.env, t, self.dt)?;
-        self.reference.advance(&self.env, t, self.dt)
+        self.reference.advance(&self.env, t, self.dt)?;
+        Ok(new_fault)
     }
 
     /// Runs every period, calling `progress(k)` every 100 periods, and returns the summary.
+    /// A safety fault ends the run after its period: the summary then lists it in `faults`
+    /// and counts the periods run in `steps`; the log is complete up to it.
     pub fn run(self, progress: impl FnMut(usize)) -> Result<Summary> {
         self.run_with(progress, |_| {})
     }
@@ -260,13 +371,28 @@ impl Runner {
         mut observer: impl FnMut(&StepRecord),
     ) -> Result<Summary> {
         let start = Instant::now();
+        let mut done = self.steps;
         for k in 0..self.steps {
-            self.step_with(k, &mut observer)?;
+            let step = self.step_with(k, &mut observer);
+            let faulted = match step {
+                Ok(f) => f,
+                Err(e) => {
+                    // Keep what was logged readable.
+                    if let Some(log) = self.log.take() {
+                        let _ = log.finish();
+                    }
+                    return Err(e);
+                }
+            };
             if k % 100 == 0 {
                 progress(k);
             }
+            if faulted {
+                done = k + 1;
+                break;
+            }
         }
-        progress(self.steps);
+        progress(done);
         let stats = self.plant.stats();
         let limits = Limits {
             torque_saturated_steps: stats.torque_saturated,
@@ -276,14 +402,19 @@ impl Runner {
             log.finish()?;
         }
         let wall = start.elapsed().as_secs_f64();
-        Ok(self.metrics.summary(
+        let mut summary = self.metrics.summary(
             &self.name,
             self.method.name(),
-            self.steps,
+            done,
             self.seed,
             limits,
             wall,
-        ))
+        );
+        summary.faults = std::mem::take(&mut self.faults);
+        if self.deterministic {
+            summary.clear_wall_clock();
+        }
+        Ok(summary)
     }
 }
 

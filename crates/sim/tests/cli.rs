@@ -156,20 +156,32 @@ fn configuration_errors_exit_2_and_name_file_and_key() {
 }
 
 #[test]
-fn a_run_that_fails_exits_1() {
-    // A 200 N push with a moment about the flange drives the wrist beyond its limits.
+fn a_run_that_drives_the_arm_past_its_limits_faults_and_exits_3() {
+    // A 200 N push with a moment about the flange drives the wrist beyond its limits: the
+    // safety supervisor latches a fault, holds the arm and the run stops with exit code 3.
     let path = scenario_copy("scenario1_lwr4.toml", "failing", |t| {
         t.replace("duration = 14.0", "duration = 3.0")
             + "\n[[push]]\nstart = 0.1\nduration = 1.0\nforce = [0.0, 200.0, 0.0]\ntorque = [0.0, 0.0, 2.0]\n"
     });
     let o = orbhls(&["run", path.to_str().unwrap()]);
     std::fs::remove_file(&path).unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("joint velocity"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_run_that_cannot_write_its_log_exits_1() {
+    let path = scenario_copy("scenario1_lwr4.toml", "unwritable", |t| {
+        t.replace("duration = 14.0", "duration = 0.1")
+    });
+    let o = orbhls(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        "/nonexistent-directory/run.mcap",
+    ]);
+    std::fs::remove_file(&path).unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("outside the joint limits"),
-        "{}",
-        stderr(&o)
-    );
 }
 
 #[test]

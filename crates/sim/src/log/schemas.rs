@@ -181,3 +181,21 @@ pub fn for_topic(topic: &str) -> (&'static str, Value) {
         _ => ("foxglove.FrameTransforms", frame_transforms()),
     }
 }
+
+/// The schema of a `/safety/fault` message.
+pub fn fault() -> Value {
+    let nullable = || json!({"type": ["number", "null"]});
+    json!({
+        "title": "orbhls.SafetyFault",
+        "type": "object",
+        "properties": {
+            "t": num(),
+            "quantity": {"type": "string", "description": "short name: q, qd, tau, momentum_jump, ..."},
+            "index": {"type": ["integer", "null"], "description": "joint or axis, where relevant"},
+            "value": nullable(),
+            "limit": nullable(),
+            "message": {"type": "string"}
+        },
+        "required": ["t", "quantity", "index", "value", "limit", "message"]
+    })
+}

@@ -3,6 +3,7 @@
 
 use orbhls_core::hls::{Baseline, BaselineKind, Hls, HlsConfig, Method, VehicleMap, M1, M2, M3};
 use orbhls_core::lp::{decouple, LpData};
+use orbhls_core::safety::SafetyConfig;
 use orbhls_core::spatial::{Mat3, Vec3};
 use orbhls_core::{Data, Inertia, Model, Motion, Se3};
 
@@ -24,6 +25,26 @@ fn v3(x: [f64; 3]) -> Vec3 {
 /// The inertia of a body given by mass, centre of mass and principal inertias.
 pub fn body_inertia(b: &BodyConfig) -> Inertia {
     Inertia::from_com(b.mass, v3(b.com), Mat3::from_diagonal(&v3(b.inertia)))
+}
+
+/// The safety supervisor's configuration from the `[safety]` table (watchdog default: 5 dt).
+pub fn safety_config(c: &ScenarioConfig) -> SafetyConfig {
+    let o = &c.safety;
+    SafetyConfig {
+        position_margin: o.position_margin,
+        velocity_scale: o.velocity_scale,
+        torque_scale: o.torque_scale,
+        torque_rate_limit: o.torque_rate_limit,
+        workspace_min: o.workspace_min,
+        workspace_max: o.workspace_max,
+        vehicle_speed_limit: o.vehicle_speed_limit,
+        vehicle_angular_speed_limit: o.vehicle_angular_speed_limit,
+        vehicle_setpoint_rate_limit: o.vehicle_setpoint_rate_limit,
+        momentum_jump_tol: o.momentum_jump_tol,
+        max_period: o.max_period.unwrap_or(5.0 * c.dt),
+        damping: o.damping.clone().unwrap_or_default(),
+        vehicle_damping: o.vehicle_damping,
+    }
 }
 
 /// The initial pose and body twist of `{B}`.

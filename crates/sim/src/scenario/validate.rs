@@ -89,6 +89,17 @@ pub fn check(file: &str, c: &ScenarioConfig, orbital: &Model, facility: &Model) 
     k.positive("duration", c.duration)?;
     k.range("dt", c.dt, 1e-5, 0.1)?;
     k.range("substeps", c.substeps as f64, 1.0, 100.0)?;
+    // The run preallocates per period: bound the count (1e8 periods, a day at 1 kHz).
+    if c.duration / c.dt > 1e8 {
+        return Err(bad(
+            file,
+            "duration",
+            format_args!(
+                "= {}: more than 1e8 control periods of dt = {}",
+                c.duration, c.dt
+            ),
+        ));
+    }
     if orbital.nq() != facility.nq() {
         return Err(bad(
             file,
@@ -113,7 +124,31 @@ pub fn check(file: &str, c: &ScenarioConfig, orbital: &Model, facility: &Model) 
     facility_keys(&k, c, facility.nq())?;
     hls_and_sensors(&k, c)?;
     contact_keys(&k, c)?;
+    safety_keys(&k, c, facility.nq())?;
     obsw_keys(&k, c, facility)
+}
+
+/// The `[safety]` table and the `[[fault]]` injections.
+fn safety_keys(k: &Checker, c: &ScenarioConfig, n: usize) -> Result<()> {
+    if let Some(d) = &c.safety.damping {
+        k.len("safety.damping", d, n)?;
+    }
+    build::safety_config(c)
+        .check(n)
+        .map_err(|e| bad(k.file, "safety", format_args!("is invalid: {e}")))?;
+    for (i, f) in c.faults.iter().enumerate() {
+        let key = format!("fault[{i}]");
+        k.range(&format!("{key}.t"), f.t, 0.0, c.duration)?;
+        k.finite(&format!("{key}.value"), &[f.value])?;
+        if f.joint >= n {
+            return Err(bad(
+                k.file,
+                &format!("{key}.joint"),
+                format_args!("= {}: the robot has {n} joints", f.joint),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn facility_keys(k: &Checker, c: &ScenarioConfig, n: usize) -> Result<()> {

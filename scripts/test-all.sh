@@ -41,3 +41,7 @@ python3 -m venv "$venv"
 "$venv/bin/python" -m pytest -q python/tests
 step "Python example: an HLS loop with the user's OBSW"
 MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"
+
+step "validation report, shortened (the full one: python3 scripts/make_validation.py)"
+"$venv/bin/python" scripts/make_validation.py --quick --out "$(mktemp -d)" > /dev/null
+echo "validation report (quick): done"

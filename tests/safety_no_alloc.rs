@@ -3,43 +3,17 @@
 //! command, refused and accepted clears, for the fixed-base arm (M1) and the vehicles (M2, M3).
 
 mod common;
+mod counting_alloc;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use counting_alloc::{allocations, Counting};
 
 use orbhls::hls::{Hls, HlsConfig, Measurement, ObswCommand, VehicleMeasurement, M1, M2, M3};
 use orbhls::safety::{SafetyConfig, Supervisor};
 use orbhls::spatial::Vec3;
 use orbhls::{Force, Model, Motion, Se3};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|c| c.get());
-    f();
-    ALLOCATIONS.with(|c| c.get()) - before
-}
 
 fn exercise<H: Hls>(sup: &mut Supervisor<H>, vehicle: bool) -> usize {
     let q = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];

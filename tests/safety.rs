@@ -738,6 +738,111 @@ fn vehicle_setpoint_speed_and_measured_speed() {
     ));
 }
 
+/// The angle of `R_aᵀ R_b` over `dt`, computed apart from the supervisor.
+fn turn_rate(a: &Se3, b: &Se3, dt: f64) -> f64 {
+    let r = a.rot.transpose() * b.rot;
+    let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let sin = 0.5
+        * Vec3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        )
+        .norm();
+    sin.atan2(cos) / dt
+}
+
+/// A spacecraft moment (or force) spins (or pushes) the simulated spacecraft, so the vehicle
+/// pose set-point of M3 turns (or moves) faster each period; with rate limits tighter than the
+/// speed limits, the rate check is the one that latches. The fault's value is the rate an
+/// unsupervised twin M3 commands in the same period; the safe command holds the last valid
+/// measured pose with zero twist and the gravity hold on the joints.
+#[test]
+fn vehicle_setpoint_linear_and_angular_rate() {
+    let cases = [
+        (
+            Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 400.0)),
+            Quantity::VehicleSetpointAngularRate,
+        ),
+        (
+            Force::new(Vec3::new(0.0, 3000.0, 0.0), Vec3::zeros()),
+            Quantity::VehicleSetpointRate,
+        ),
+    ];
+    for (f_b_hat, quantity) in cases {
+        let cfg = SafetyConfig {
+            vehicle_setpoint_rate_limit: 0.2,
+            vehicle_setpoint_angular_rate_limit: 0.3,
+            ..config()
+        };
+        let (mut sup, vm) = vehicle_supervisor_m3(cfg);
+        let orbital = orbital_lwr4();
+        let mut twin = M3::new(&orbital, &vm, "tool", HlsConfig::default()).unwrap();
+        twin.reset(&Q0, &[0.0; 7], &Se3::identity(), &Motion::zero())
+            .unwrap();
+        let (qd, tau) = ([0.0; 7], [0.0; 7]);
+        let c = ObswCommand {
+            tau_hat: &tau,
+            f_b_hat,
+        };
+        let pose = Se3::from_translation(Vec3::new(0.0, 0.0, 0.1));
+        let m = Measurement {
+            q: &Q0,
+            qd: &qd,
+            f_e: Force::zero(),
+            vehicle: Some(VehicleMeasurement {
+                pose,
+                twist: Motion::zero(),
+            }),
+        };
+        let mut prev = Se3::identity();
+        let mut latched = None;
+        for k in 0..2000 {
+            let _ = sup.observe(&m);
+            twin.observe(&m).unwrap();
+            let want = twin.step(&m, &c, DT).unwrap().clone();
+            let step = sup.step_at(k as f64 * DT, &m, &c, DT);
+            if let Some(f) = step.fault {
+                assert!(step.new_fault);
+                latched = Some((k, f.clone(), step.command.clone(), want, prev));
+                break;
+            }
+            assert_eq!(step.command.vehicle_pose, want.vehicle_pose);
+            prev = want.vehicle_pose;
+        }
+        let (k, f, cmd, want, prev) = latched.expect("the rate check must latch");
+        assert!(k > 1, "{quantity:?} latched in period {k}");
+        let (rate, limit) = match quantity {
+            Quantity::VehicleSetpointRate => {
+                ((want.vehicle_pose.trans - prev.trans).norm() / DT, 0.2)
+            }
+            _ => (turn_rate(&prev, &want.vehicle_pose, DT), 0.3),
+        };
+        match f {
+            Fault::Limit {
+                quantity: q,
+                index: 0,
+                value,
+                limit: l,
+            } => {
+                assert_eq!((q, l), (quantity, limit));
+                assert!(value > limit);
+                assert!((value - rate).abs() <= 1e-9 * rate, "{value} vs {rate}");
+            }
+            other => panic!("wrong fault {other:?}"),
+        }
+        // The set-point twist was within its speed limit: the rate check caught it.
+        assert!(want.vehicle_twist.lin.norm() < 1.0 && want.vehicle_twist.ang.norm() < 1.0);
+        assert_eq!(cmd.vehicle_pose, pose);
+        assert_eq!(cmd.vehicle_twist, Motion::zero());
+        let (hold, _) = vehicle_gravity(&vm, &pose, &Q0, &qd);
+        for i in 0..7 {
+            assert!((cmd.tau[i] - hold[i]).abs() <= 1e-12);
+        }
+        assert!(f.to_string().contains(quantity.name()), "{f}");
+    }
+}
+
 #[test]
 fn wrench_vehicle_hold_is_gravity_minus_damping() {
     let orbital = orbital_lwr4();
@@ -830,6 +935,10 @@ fn invalid_configurations_are_refused() {
         },
         SafetyConfig {
             torque_scale: f64::NAN,
+            ..SafetyConfig::default()
+        },
+        SafetyConfig {
+            vehicle_setpoint_angular_rate_limit: -1.0,
             ..SafetyConfig::default()
         },
         SafetyConfig {

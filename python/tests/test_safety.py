@@ -1,7 +1,7 @@
 """orbhls.Supervisor: passes the modality's command through while nominal; on a NaN, a
-joint beyond its limits, a torque spike or a stale timestamp it latches a fault (a dict),
-returns the gravity hold g(q) - D qd in the same step, stays latched, and clears only once
-the condition has gone."""
+joint beyond its limits, a torque spike, a stale timestamp or a vehicle set-point turning too
+fast it latches a fault (a dict), returns the safe command (for the arm the gravity hold
+g(q) - D qd) in the same step, stays latched, and clears only once the condition has gone."""
 
 import math
 
@@ -108,6 +108,33 @@ def test_vehicle_supervisor_holds_the_last_pose(floating):
     np.testing.assert_array_equal(setpoint, pose)
     np.testing.assert_array_equal(twist, np.zeros(6))
     assert np.all(np.isfinite(tau))
+
+
+def test_vehicle_setpoint_angular_rate(floating):
+    # A spacecraft moment spins the simulated spacecraft: M3's pose set-point turns faster each
+    # period until its rotation per period exceeds the angular rate limit (the angular speed
+    # limit of the set-point twist, 1 rad/s, is not reached first).
+    m3 = orbhls.M3(floating, floating, TOOL)
+    s = orbhls.Supervisor(m3, floating, floating, TOOL, vehicle_setpoint_angular_rate_limit=0.3)
+    s.reset(Q0, np.zeros(7))
+    pose = np.eye(4)
+    f_b_hat = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 400.0])
+    for k in range(2000):
+        tau, setpoint, twist = s.step(
+            Q0, np.zeros(7), np.zeros(7), f_b_hat=f_b_hat, vehicle_pose=pose,
+            vehicle_twist=np.zeros(6), t=k * 1e-3,
+        )
+        if s.fault is not None:
+            break
+    f = s.fault
+    assert k > 1 and f is not None
+    assert f["quantity"] == "vehicle_setpoint_angular_rate" and f["index"] == 0
+    assert f["limit"] == 0.3 and f["value"] > 0.3
+    assert "rad/s" in f["message"]
+    np.testing.assert_array_equal(setpoint, pose)
+    np.testing.assert_array_equal(twist, np.zeros(6))
+    with pytest.raises(orbhls.OrbhlsError):
+        orbhls.Supervisor(m3, floating, floating, TOOL, vehicle_setpoint_angular_rate_limit=0.0)
 
 
 def test_bad_arguments(floating, fixed):

@@ -121,8 +121,9 @@ fn opt_vec(obj: Option<&Bound<'_, PyAny>>, name: &str, n: usize) -> PyResult<Opt
 /// fixed-base arm, or the floating vehicle-manipulator), ``ee_frame``; keywords: the limits
 /// of ``SafetyConfig`` (``position_margin``, ``velocity_scale``, ``torque_scale``,
 /// ``torque_rate_limit``, ``workspace_min``, ``workspace_max``, ``vehicle_speed_limit``,
-/// ``vehicle_angular_speed_limit``, ``vehicle_setpoint_rate_limit``, ``momentum_jump_tol``,
-/// ``max_period``, ``damping`` (nq,), ``vehicle_damping`` (2,)).
+/// ``vehicle_angular_speed_limit``, ``vehicle_setpoint_rate_limit``,
+/// ``vehicle_setpoint_angular_rate_limit``, ``momentum_jump_tol``, ``max_period``, ``damping``
+/// (nq,), ``vehicle_damping`` (2,)).
 #[pyclass(name = "Supervisor", module = "orbhls", frozen)]
 pub struct PySupervisor {
     inner: Mutex<Supervisor<Shared>>,
@@ -222,8 +223,8 @@ impl PySupervisor {
         hls, orbital, facility, ee_frame, *, position_margin = None, velocity_scale = None,
         torque_scale = None, torque_rate_limit = None, workspace_min = None,
         workspace_max = None, vehicle_speed_limit = None, vehicle_angular_speed_limit = None,
-        vehicle_setpoint_rate_limit = None, momentum_jump_tol = None, max_period = None,
-        damping = None, vehicle_damping = None
+        vehicle_setpoint_rate_limit = None, vehicle_setpoint_angular_rate_limit = None,
+        momentum_jump_tol = None, max_period = None, damping = None, vehicle_damping = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -241,6 +242,7 @@ impl PySupervisor {
         vehicle_speed_limit: Option<&Bound<'_, PyAny>>,
         vehicle_angular_speed_limit: Option<&Bound<'_, PyAny>>,
         vehicle_setpoint_rate_limit: Option<&Bound<'_, PyAny>>,
+        vehicle_setpoint_angular_rate_limit: Option<&Bound<'_, PyAny>>,
         momentum_jump_tol: Option<&Bound<'_, PyAny>>,
         max_period: Option<&Bound<'_, PyAny>>,
         damping: Option<&Bound<'_, PyAny>>,
@@ -287,6 +289,11 @@ impl PySupervisor {
                 vehicle_setpoint_rate_limit,
                 "vehicle_setpoint_rate_limit",
                 d.vehicle_setpoint_rate_limit,
+            )?,
+            vehicle_setpoint_angular_rate_limit: opt_f64(
+                vehicle_setpoint_angular_rate_limit,
+                "vehicle_setpoint_angular_rate_limit",
+                d.vehicle_setpoint_angular_rate_limit,
             )?,
             momentum_jump_tol: opt_f64(
                 momentum_jump_tol,

@@ -10,7 +10,9 @@
 //! table). A fault ends the run after the period in which it was detected: that period's
 //! record (with the safe command) and the fault (channel `/safety/fault`) are logged, the log
 //! is finished, and the summary lists the fault. `[[fault]]` entries of the scenario inject
-//! faults (NaN in the measurement, a torque spike, a stale timestamp) to test this path.
+//! faults to test this path, one kind for each class the supervisor detects (see
+//! [`FaultKind`]): they corrupt what the supervisor is given (the measurement, its timestamp,
+//! the OBSW command), never the supervisor itself.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -33,7 +35,7 @@ use crate::plant::{Actuation, Plant};
 use crate::reference::Reference;
 use crate::scenario::config::{FaultInjection, FaultKind};
 use crate::scenario::{build, Scenario};
-use crate::sensors::{Delay, Reading, Sensors};
+use crate::sensors::{CopyInto, Delay, Reading, Sensors};
 
 /// How to run a scenario.
 #[derive(Clone, Debug, Default)]
@@ -135,7 +137,7 @@ pub struct Runner {
     log: Option<McapLog>,
     injections: Vec<FaultInjection>,
     measurement_delay: usize,
-    q_buf: Vec<f64>,
+    given: Reading,
     tau_buf: Vec<f64>,
     last_stamp: f64,
     faults: Vec<FaultRecord>,
@@ -223,7 +225,7 @@ impl Runner {
             log,
             injections: c.faults.clone(),
             measurement_delay: c.sensors.measurement_delay,
-            q_buf: vec![0.0; q0.len()],
+            given: Reading::new(q0.len(), vehicle),
             tau_buf: vec![0.0; q0.len()],
             last_stamp: f64::NEG_INFINITY,
             faults: Vec::new(),
@@ -236,13 +238,6 @@ impl Runner {
         self.steps
     }
 
-    /// The faults injected in period `k`.
-    fn injected(&self, k: usize, kind: FaultKind) -> Option<&FaultInjection> {
-        self.injections
-            .iter()
-            .find(|f| f.kind == kind && (f.t / self.dt).round() as usize == k)
-    }
-
     /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed supervised step.
     /// Returns the contact and whether a fault was detected in this period.
     fn control(
@@ -252,34 +247,32 @@ impl Runner {
     ) -> Result<((Force, crate::contact::ContactStatus), bool)> {
         // The measurement was taken `measurement_delay` periods ago.
         let mut stamp = t - self.measurement_delay as f64 * self.dt;
-        let nan = self.injected(k, FaultKind::NanMeasurement).map(|f| f.joint);
-        let spike = self
-            .injected(k, FaultKind::TorqueSpike)
-            .map(|f| (f.joint, f.value));
-        if self.injected(k, FaultKind::StaleTimestamp).is_some() {
-            stamp = self.last_stamp;
-        }
         let (w, status) = self.plant.external_wrench(&self.env, t);
         let reading = self.sensors.sample(self.plant.q(), self.plant.base(), &w);
         let delayed = self.meas_delay.push(reading);
-        let mut m = delayed.measurement();
-        if let Some(j) = nan {
-            self.q_buf.copy_from_slice(m.q);
-            self.q_buf[j] = f64::NAN;
-            m.q = &self.q_buf;
-        }
+        let m = if self.injections.is_empty() {
+            delayed.measurement()
+        } else {
+            // What the HLS is given: the delayed reading, corrupted by this period's faults.
+            self.given.copy_in(delayed);
+            for f in self.injections.iter().filter(|f| f.period(self.dt) == k) {
+                corrupt_measurement(f, &mut self.given, &mut stamp, self.last_stamp, self.dt);
+            }
+            self.given.measurement()
+        };
         if let Ok(state) = self.hls.observe(&m) {
             self.obsw
                 .command(t, state, &mut self.out)
                 .map_err(core_at(t))?;
         }
         self.tau_buf.copy_from_slice(&self.out.tau_hat);
-        if let Some((j, v)) = spike {
-            self.tau_buf[j] += v;
+        let mut f_b_hat = self.out.f_b_hat;
+        for f in &self.injections {
+            corrupt_command(f, k, self.dt, &mut self.tau_buf, &mut f_b_hat);
         }
         let c = ObswCommand {
             tau_hat: &self.tau_buf,
-            f_b_hat: self.out.f_b_hat,
+            f_b_hat,
         };
         let start = Instant::now();
         let step = self.hls.step_at(stamp, &m, &c, self.dt);
@@ -331,7 +324,11 @@ impl Runner {
             reference: self.reference.state(),
             obsw: &self.out,
             facility: &self.act,
-            measurement: self.meas_delay.current(),
+            measurement: if self.injections.is_empty() {
+                self.meas_delay.current()
+            } else {
+                &self.given
+            },
             contact,
             ref_contact,
             plant_q: self.plant.q(),
@@ -415,6 +412,51 @@ impl Runner {
             summary.clear_wall_clock();
         }
         Ok(summary)
+    }
+}
+
+/// Applies the measurement side of injection `f` (in its period) to the reading `r` and the
+/// timestamp (`last` is the previous period's).
+fn corrupt_measurement(f: &FaultInjection, r: &mut Reading, stamp: &mut f64, last: f64, dt: f64) {
+    match f.kind {
+        FaultKind::NanMeasurement => r.q[f.joint] = f64::NAN,
+        FaultKind::PositionOffset => r.q[f.joint] += f.value,
+        FaultKind::VelocityOffset => r.qd[f.joint] += f.value,
+        FaultKind::StaleTimestamp => *stamp = last,
+        FaultKind::OutOfOrderTimestamp => *stamp = last - dt,
+        FaultKind::LatePeriod => *stamp += f.value,
+        FaultKind::VehiclePositionOffset => {
+            if let Some(v) = r.vehicle.as_mut() {
+                v.pose.trans[f.axis] += f.value;
+            }
+        }
+        FaultKind::VehicleTwistOffset => {
+            if let Some(v) = r.vehicle.as_mut() {
+                match f.axis {
+                    0..=2 => v.twist.lin[f.axis] += f.value,
+                    _ => v.twist.ang[f.axis - 3] += f.value,
+                }
+            }
+        }
+        FaultKind::TorqueSpike
+        | FaultKind::TorqueStep
+        | FaultKind::NanCommand
+        | FaultKind::WrenchSpike => {}
+    }
+}
+
+/// Applies the OBSW-command side of injection `f` in period `k`.
+fn corrupt_command(f: &FaultInjection, k: usize, dt: f64, tau_hat: &mut [f64], f_b: &mut Force) {
+    let at = f.period(dt);
+    match f.kind {
+        FaultKind::TorqueSpike if at == k => tau_hat[f.joint] += f.value,
+        FaultKind::TorqueStep if at <= k => tau_hat[f.joint] += f.value,
+        FaultKind::NanCommand if at == k => tau_hat[f.joint] = f64::NAN,
+        FaultKind::WrenchSpike if at == k => match f.axis {
+            0..=2 => f_b.lin[f.axis] += f.value,
+            _ => f_b.ang[f.axis - 3] += f.value,
+        },
+        _ => {}
     }
 }
 

@@ -41,6 +41,8 @@ pub enum Quantity {
     VehicleSetpointAngularSpeed,
     /// How fast the vehicle pose set-point moves between two periods.
     VehicleSetpointRate,
+    /// How fast the vehicle pose set-point turns between two periods.
+    VehicleSetpointAngularRate,
     /// Momentum-map jump not explained by the wrench on the spacecraft.
     MomentumJump,
     /// The control period (`dt`, or the time between two measurement timestamps).
@@ -72,6 +74,7 @@ impl Quantity {
             Quantity::VehicleSetpointSpeed => "vehicle_setpoint_speed",
             Quantity::VehicleSetpointAngularSpeed => "vehicle_setpoint_angular_speed",
             Quantity::VehicleSetpointRate => "vehicle_setpoint_rate",
+            Quantity::VehicleSetpointAngularRate => "vehicle_setpoint_angular_rate",
             Quantity::MomentumJump => "momentum_jump",
             Quantity::Period => "period",
             Quantity::Timestamp => "timestamp",
@@ -99,6 +102,7 @@ impl Quantity {
             Quantity::VehicleSetpointSpeed => "vehicle set-point linear speed",
             Quantity::VehicleSetpointAngularSpeed => "vehicle set-point angular speed",
             Quantity::VehicleSetpointRate => "vehicle set-point rate",
+            Quantity::VehicleSetpointAngularRate => "vehicle set-point angular rate",
             Quantity::MomentumJump => "momentum-map jump beyond the applied wrench",
             Quantity::Period => "control period",
             Quantity::Timestamp => "measurement timestamp",
@@ -117,6 +121,7 @@ impl Quantity {
             Quantity::VehicleTwist => "m/s, rad/s",
             Quantity::VehicleSpeed | Quantity::VehicleSetpointSpeed => "m/s",
             Quantity::VehicleSetpointRate => "m/s",
+            Quantity::VehicleSetpointAngularRate => "rad/s",
             Quantity::VehicleAngularSpeed | Quantity::VehicleSetpointAngularSpeed => "rad/s",
             Quantity::ObswTorque | Quantity::Torque => "N m",
             Quantity::TorqueRate => "N m/s",

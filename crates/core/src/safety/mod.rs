@@ -5,8 +5,8 @@
 //! against the URDF limits with margins, the measured vehicle pose against a workspace box and
 //! its speed), runs the wrapped step, and checks its output (NaN/∞, joint torques against the
 //! URDF effort limits, their rate of change, the vehicle set-points against the workspace, a
-//! speed limit and a rate limit) and the momentum map `𝒥`: its change over one period beyond
-//! what the wrench on the spacecraft explains,
+//! speed limit and a linear and an angular rate limit) and the momentum map `𝒥`: its change
+//! over one period beyond what the wrench on the spacecraft explains,
 //! `|𝒥_k − 𝒥_{k−1} − Ad_{g_mid}^{-T}(F̂_b + J_bᵀ F_e) dt| > tol` (6-vector norm, with the
 //! wrapped modality's `g_b`, `V_b` and the midpoint `g_mid = g_b exp(dt V_b / 2)` of the
 //! momentum-consistent integrator).
@@ -38,7 +38,7 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::{FacilityCommand, Hls, Measurement, Method, ObswCommand, OrbitalState};
 use crate::model::{FrameId, Model};
-use crate::spatial::{exp_se3, Force, Motion, Se3};
+use crate::spatial::{exp_se3, log_so3, Force, Motion, Se3};
 
 /// Joint damping of the safe hold when none is given (N m s/rad).
 pub const DEFAULT_DAMPING: f64 = 5.0;
@@ -66,6 +66,9 @@ pub struct SafetyConfig {
     pub vehicle_angular_speed_limit: f64,
     /// Largest speed of the vehicle pose set-point between two periods, `|Δp| / dt` (m/s).
     pub vehicle_setpoint_rate_limit: f64,
+    /// Largest angular speed of the vehicle pose set-point between two periods, the angle of
+    /// the rotation `R_{k−1}ᵀ R_k` over `dt` (rad/s).
+    pub vehicle_setpoint_angular_rate_limit: f64,
     /// Largest momentum-map jump per period beyond the applied wrench (6-vector norm).
     pub momentum_jump_tol: f64,
     /// Watchdog: the longest control period, `dt` or the time between two timestamps (s).
@@ -90,6 +93,7 @@ impl Default for SafetyConfig {
             vehicle_speed_limit: 1.0,
             vehicle_angular_speed_limit: 1.0,
             vehicle_setpoint_rate_limit: 2.0,
+            vehicle_setpoint_angular_rate_limit: 2.0,
             momentum_jump_tol: 1.0,
             max_period: 0.01,
             damping: Vec::new(),
@@ -131,6 +135,10 @@ impl SafetyConfig {
         positive(
             "vehicle_setpoint_rate_limit",
             self.vehicle_setpoint_rate_limit,
+        )?;
+        positive(
+            "vehicle_setpoint_angular_rate_limit",
+            self.vehicle_setpoint_angular_rate_limit,
         )?;
         positive("momentum_jump_tol", self.momentum_jump_tol)?;
         positive("max_period", self.max_period)?;
@@ -422,6 +430,12 @@ impl Checker {
                 let max = self.config.vehicle_setpoint_rate_limit;
                 if rate > max {
                     return Err(limit(Quantity::VehicleSetpointRate, 0, rate, max));
+                }
+                let turn = log_so3(&(prev.rot.transpose() * cmd.vehicle_pose.rot)).norm();
+                let rate = turn / dt;
+                let max = self.config.vehicle_setpoint_angular_rate_limit;
+                if rate > max {
+                    return Err(limit(Quantity::VehicleSetpointAngularRate, 0, rate, max));
                 }
             }
         }

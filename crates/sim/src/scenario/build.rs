@@ -40,6 +40,7 @@ pub fn safety_config(c: &ScenarioConfig) -> SafetyConfig {
         vehicle_speed_limit: o.vehicle_speed_limit,
         vehicle_angular_speed_limit: o.vehicle_angular_speed_limit,
         vehicle_setpoint_rate_limit: o.vehicle_setpoint_rate_limit,
+        vehicle_setpoint_angular_rate_limit: o.vehicle_setpoint_angular_rate_limit,
         momentum_jump_tol: o.momentum_jump_tol,
         max_period: o.max_period.unwrap_or(5.0 * c.dt),
         damping: o.damping.clone().unwrap_or_default(),

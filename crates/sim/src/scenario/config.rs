@@ -81,6 +81,9 @@ pub struct SafetyOptions {
     pub vehicle_angular_speed_limit: f64,
     /// Largest speed of the vehicle pose set-point between two periods (m/s; default 4).
     pub vehicle_setpoint_rate_limit: f64,
+    /// Largest angular speed of the vehicle pose set-point between two periods, the angle of
+    /// its rotation over `dt` (rad/s; default 4).
+    pub vehicle_setpoint_angular_rate_limit: f64,
     /// Largest momentum-map jump per period beyond the applied wrench (N s, N m s; 6-vector
     /// norm; default 5).
     pub momentum_jump_tol: f64,
@@ -105,6 +108,7 @@ impl Default for SafetyOptions {
             vehicle_speed_limit: 2.0,
             vehicle_angular_speed_limit: 2.0,
             vehicle_setpoint_rate_limit: 4.0,
+            vehicle_setpoint_angular_rate_limit: 4.0,
             momentum_jump_tol: 5.0,
             max_period: None,
             damping: None,
@@ -113,32 +117,116 @@ impl Default for SafetyOptions {
     }
 }
 
-/// What an injected fault does.
+/// What an injected fault does: a corruption of what the runner gives the safety supervisor
+/// (the measurement, its timestamp or the OBSW command) in the period starting at `t`, one
+/// kind for each class of fault the supervisor detects.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// NaN in the measured joint position `q[joint]` for one period.
     NanMeasurement,
-    /// `value` N m added to the OBSW torque of `joint` for one period.
+    /// `value` rad added to the measured joint position `q[joint]` for one period (an encoder
+    /// glitch): beyond the joint limit, a joint position fault.
+    PositionOffset,
+    /// `value` rad/s added to the measured joint velocity `q̇[joint]` for one period (a glitch
+    /// of the velocity filter): beyond the velocity limit, a joint velocity fault.
+    VelocityOffset,
+    /// `value` N m added to the OBSW torque of `joint` for one period: beyond the effort
+    /// limit, a torque fault.
     TorqueSpike,
-    /// The measurement timestamp repeats the previous one for one period.
+    /// `value` N m added to the OBSW torque of `joint` from `t` on (an offset that appears at
+    /// once): within the effort limit but faster than the torque rate limit, a torque rate
+    /// fault.
+    TorqueStep,
+    /// NaN in the OBSW torque of `joint` for one period: a non-finite OBSW command.
+    NanCommand,
+    /// `value` added to component `axis` of the OBSW spacecraft wrench `F̂_b` for one period
+    /// (N for axes 0–2, N m for 3–5). On a position-controlled vehicle it moves or turns the
+    /// simulated spacecraft, and with it the vehicle pose set-point: a set-point rate fault
+    /// (linear for a force, angular for a moment) where the rate limit is tighter than the
+    /// speed limit.
+    WrenchSpike,
+    /// The measurement timestamp repeats the previous one for one period: a stale measurement.
     StaleTimestamp,
+    /// The measurement timestamp lies one period before the previous one (a measurement
+    /// delivered out of order): an out-of-order fault.
+    OutOfOrderTimestamp,
+    /// The period arrives `value` s late: its measurement timestamp lies `value` s after the
+    /// nominal one, so that the time since the previous period is `dt + value`; beyond the
+    /// watchdog (`safety.max_period`), a control period fault.
+    LatePeriod,
+    /// `value` m added to the measured vehicle position along lab axis `axis` for one period
+    /// (a tracking glitch; vehicle facilities): outside the workspace box, a vehicle position
+    /// fault.
+    VehiclePositionOffset,
+    /// `value` added to component `axis` of the measured vehicle body twist for one period
+    /// (m/s for axes 0–2, rad/s for 3–5; a glitch of the twist estimate; vehicle facilities).
+    /// Beyond the vehicle speed limit it is a vehicle speed fault. Below it, on the
+    /// wrench-controlled vehicle (M2, whose momentum map comes from the measured twist), the
+    /// momentum map jumps by about the spacecraft's inertia times `value` with no wrench to
+    /// explain it: a momentum-map jump fault.
+    VehicleTwistOffset,
+}
+
+impl FaultKind {
+    /// Whether `joint` selects a joint (else it is ignored).
+    pub fn uses_joint(self) -> bool {
+        matches!(
+            self,
+            FaultKind::NanMeasurement
+                | FaultKind::PositionOffset
+                | FaultKind::VelocityOffset
+                | FaultKind::TorqueSpike
+                | FaultKind::TorqueStep
+                | FaultKind::NanCommand
+        )
+    }
+
+    /// The number of components `axis` selects among (0: `axis` is ignored).
+    pub fn axes(self) -> usize {
+        match self {
+            FaultKind::VehiclePositionOffset => 3,
+            FaultKind::WrenchSpike | FaultKind::VehicleTwistOffset => 6,
+            _ => 0,
+        }
+    }
+
+    /// Whether the fault corrupts a vehicle measurement (vehicle facilities only).
+    pub fn needs_vehicle(self) -> bool {
+        matches!(
+            self,
+            FaultKind::VehiclePositionOffset | FaultKind::VehicleTwistOffset
+        )
+    }
 }
 
 /// A `[[fault]]` entry: a fault injected at the period starting at `t`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FaultInjection {
     /// What is injected.
     pub kind: FaultKind,
     /// Simulated time (s): the period `round(t / dt)`.
     pub t: f64,
-    /// The joint (nan_measurement, torque_spike).
+    /// The joint (nan_measurement, position_offset, velocity_offset, torque_spike,
+    /// torque_step, nan_command; default 0).
     #[serde(default)]
     pub joint: usize,
-    /// The torque added (torque_spike, N m).
+    /// The component (vehicle_position_offset: lab axis 0–2; wrench_spike,
+    /// vehicle_twist_offset: 0–2 linear, 3–5 angular; default 0).
+    #[serde(default)]
+    pub axis: usize,
+    /// The size of the corruption, in the unit of the corrupted quantity (see
+    /// [`FaultKind`]; default 0).
     #[serde(default)]
     pub value: f64,
+}
+
+impl FaultInjection {
+    /// The control period it is injected in.
+    pub fn period(&self, dt: f64) -> usize {
+        (self.t / dt).round() as usize
+    }
 }
 
 /// The simulated orbital robot and its initial state (Assumption 1: the facility starts in

@@ -137,16 +137,45 @@ fn safety_keys(k: &Checker, c: &ScenarioConfig, n: usize) -> Result<()> {
         .check(n)
         .map_err(|e| bad(k.file, "safety", format_args!("is invalid: {e}")))?;
     for (i, f) in c.faults.iter().enumerate() {
-        let key = format!("fault[{i}]");
-        k.range(&format!("{key}.t"), f.t, 0.0, c.duration)?;
-        k.finite(&format!("{key}.value"), &[f.value])?;
-        if f.joint >= n {
-            return Err(bad(
-                k.file,
-                &format!("{key}.joint"),
-                format_args!("= {}: the robot has {n} joints", f.joint),
-            ));
-        }
+        fault_keys(k, c, &format!("fault[{i}]"), f, n)?;
+    }
+    Ok(())
+}
+
+/// One `[[fault]]` entry under `key`.
+fn fault_keys(
+    k: &Checker,
+    c: &ScenarioConfig,
+    key: &str,
+    f: &FaultInjection,
+    n: usize,
+) -> Result<()> {
+    k.range(&format!("{key}.t"), f.t, 0.0, c.duration)?;
+    k.finite(&format!("{key}.value"), &[f.value])?;
+    if f.kind.uses_joint() && f.joint >= n {
+        return Err(bad(
+            k.file,
+            &format!("{key}.joint"),
+            format_args!("= {}: the robot has {n} joints", f.joint),
+        ));
+    }
+    let axes = f.kind.axes();
+    if axes > 0 && f.axis >= axes {
+        return Err(bad(
+            k.file,
+            &format!("{key}.axis"),
+            format_args!("= {}: must be below {axes} for this kind", f.axis),
+        ));
+    }
+    if f.kind.needs_vehicle() && c.facility.kind == FacilityKind::FixedBase {
+        return Err(bad(
+            k.file,
+            &format!("{key}.kind"),
+            "corrupts a vehicle measurement: it needs a vehicle facility",
+        ));
+    }
+    if f.kind == FaultKind::LatePeriod {
+        k.positive(&format!("{key}.value"), f.value)?;
     }
     Ok(())
 }

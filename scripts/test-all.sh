@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of orbhls on a fresh machine: Rust tests, lints, docs, the examples, the
-# shipped scenarios, and the Python package built into a fresh virtual environment.
+# shipped scenarios, the fuzz targets, and the Python package built into a fresh virtual
+# environment.
 # Usage: scripts/test-all.sh   (from anywhere; needs cargo and python3 >= 3.11)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +32,9 @@ if [ -d assets/scenarios ]; then
     target/release/orbhls run "$s" --out "$out/$name.mcap" --summary "$out/$name.json"
   done
 fi
+
+step "fuzzing: each cargo fuzz target for 60 s (scripts/fuzz.sh)"
+scripts/fuzz.sh 60
 
 step "Python package in a fresh virtual environment"
 venv="$(mktemp -d)/venv"

@@ -197,6 +197,46 @@ class Model:
         """Generalized Jacobian ``J_g = J - J_b A_l`` of the named frame, shape (6, nq),
         linear rows first. Floating base only (``OrbhlsError`` otherwise)."""
 
+    # Batched calls: row ``k`` of every argument is state ``k``. Arguments are 2-D arrays of
+    # ``N`` rows (any array-like, any memory layout); they are checked like the single-state
+    # calls', with the row in the message (``q: non-finite value nan at index (3, 2)``,
+    # ``v: expected shape (100, 13), got (99, 13)``); ``N = 0`` gives empty results. The loop
+    # over the states runs with the GIL released, on the model's workspace. A failure at
+    # state ``k`` raises ``OrbhlsError`` whose message starts with ``state k:``.
+
+    def rnea_batch(
+        self, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, base_pose: _ArrayLike | None = None
+    ) -> _Matrix:
+        """Inverse dynamics at ``N`` states: row ``k`` is ``rnea(q[k], v[k], a[k],
+        base_pose[k])``, shape (N, nv).
+
+        Args:
+            q: joint positions, shape (N, nq).
+            v: generalized velocities, shape (N, nv).
+            a: generalized accelerations, shape (N, nv).
+            base_pose: the root's pose in the world: one 4x4 pose for every state, or one per
+                state, shape (N, 4, 4); identity by default.
+        """
+
+    def aba_batch(
+        self, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, base_pose: _ArrayLike | None = None
+    ) -> _Matrix:
+        """Forward dynamics at ``N`` states: row ``k`` is ``aba(q[k], v[k], tau[k],
+        base_pose[k])``, shape (N, nv). ``q`` (N, nq); ``v`` and ``tau`` (N, nv);
+        ``base_pose`` as in :meth:`rnea_batch`."""
+
+    def crba_batch(self, q: _ArrayLike) -> npt.NDArray[np.float64]:
+        """Joint-space inertia at ``N`` states, shape (N, nv, nv): ``[k]`` is ``crba(q[k])``;
+        ``q`` has shape (N, nq)."""
+
+    def frame_jacobian_batch(self, q: _ArrayLike, frame: str) -> npt.NDArray[np.float64]:
+        """Body Jacobian of the named frame at ``N`` states, shape (N, 6, nv): ``[k]`` is
+        ``frame_jacobian(q[k], frame)``; ``q`` has shape (N, nq).
+
+        Raises:
+            OrbhlsError: unknown frame (the message lists the known ones).
+        """
+
 class _OrbitalState(TypedDict):
     """The orbital robot's state, as returned by :meth:`Hls.observe`."""
 
@@ -790,6 +830,7 @@ class Supervisor:
         vehicle_speed_limit: float = 1.0,
         vehicle_angular_speed_limit: float = 1.0,
         vehicle_setpoint_rate_limit: float = 2.0,
+        vehicle_setpoint_angular_rate_limit: float = 2.0,
         momentum_jump_tol: float = 1.0,
         max_period: float = 0.01,
         damping: _ArrayLike | None = None,

@@ -26,7 +26,7 @@ pub(crate) fn core_err(e: orbhls_core::Error) -> PyErr {
 }
 
 /// Formats a shape the way NumPy prints it: `()`, `(6,)`, `(4, 4)`.
-fn shape_str(shape: &[usize]) -> String {
+pub(crate) fn shape_str(shape: &[usize]) -> String {
     match shape {
         [] => "()".to_string(),
         [n] => format!("({n},)"),
@@ -46,7 +46,7 @@ fn shape_error(name: &str, expected: &[usize], got: &[usize]) -> PyErr {
 }
 
 /// A non-finite number as Python prints it.
-fn py_float(x: f64) -> String {
+pub(crate) fn py_float(x: f64) -> String {
     if x.is_nan() {
         "nan".to_string()
     } else if x.is_infinite() {
@@ -68,10 +68,9 @@ fn non_finite_1d(name: &str, x: &[f64]) -> PyResult<()> {
 
 /// Re-raises a conversion failure with the argument's name and the expected shape, keeping
 /// the exception class when it is a `ValueError` or `TypeError`.
-fn conversion_error(py: Python<'_>, name: &str, expected: &[usize], err: PyErr) -> PyErr {
+fn conversion_error(py: Python<'_>, name: &str, expected: &str, err: PyErr) -> PyErr {
     let msg = format!(
-        "{name}: expected an array of real numbers (float64) of shape {}: {}",
-        shape_str(expected),
+        "{name}: expected an array of real numbers (float64) of shape {expected}: {}",
         err.value(py)
     );
     if err.is_instance_of::<PyValueError>(py) {
@@ -81,11 +80,12 @@ fn conversion_error(py: Python<'_>, name: &str, expected: &[usize], err: PyErr) 
     }
 }
 
-/// Any array-like as a `float64` NumPy array (a view of the input when it already is one).
-fn as_f64_array<'py>(
+/// Any array-like as a `float64` NumPy array (a view of the input when it already is one);
+/// `expected` is the shape the caller wants, as the error messages print it.
+pub(crate) fn as_f64_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
-    expected: &[usize],
+    expected: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         return Ok(a.clone());
@@ -106,8 +106,7 @@ fn as_f64_array<'py>(
     // complex, strings, dates and records do not.
     if !matches!(dtype.kind(), b'b' | b'i' | b'u' | b'f' | b'O') {
         return Err(PyTypeError::new_err(format!(
-            "{name}: expected an array of real numbers (float64) of shape {}, got dtype {}",
-            shape_str(expected),
+            "{name}: expected an array of real numbers (float64) of shape {expected}, got dtype {}",
             dtype.str()?
         )));
     }
@@ -192,7 +191,7 @@ pub(crate) fn vector(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<V
             return Ok(v);
         }
     }
-    let a = as_f64_array(obj, name, &[n])?;
+    let a = as_f64_array(obj, name, &shape_str(&[n]))?;
     if a.shape() != [n] {
         return Err(shape_error(name, &[n], a.shape()));
     }
@@ -220,7 +219,7 @@ fn matrix(obj: &Bound<'_, PyAny>, name: &str, r: usize, c: usize) -> PyResult<Ve
             "{name}: expected an array of shape ({r}, {c}), got None"
         )));
     }
-    let a = as_f64_array(obj, name, &[r, c])?;
+    let a = as_f64_array(obj, name, &shape_str(&[r, c]))?;
     if a.shape() != [r, c] {
         return Err(shape_error(name, &[r, c], a.shape()));
     }
@@ -251,7 +250,15 @@ const POSE_TOL: f64 = 1e-6;
 
 /// A 4x4 homogeneous transform, checked to be a rigid motion.
 pub(crate) fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Se3> {
-    let m = matrix(obj, name, 4, 4)?;
+    rigid_pose(&matrix(obj, name, 4, 4)?, name)
+}
+
+/// A 4x4 homogeneous transform given as 16 finite numbers, row-major, checked to be a rigid
+/// motion.
+pub(crate) fn rigid_pose(m: &[f64], name: &str) -> PyResult<Se3> {
+    if m.len() != 16 {
+        return Err(shape_error(name, &[4, 4], &[m.len()]));
+    }
     let rot = Mat3::from_fn(|i, j| m[4 * i + j]);
     let trans = Vec3::new(m[3], m[7], m[11]);
     let last_row_ok = (m[12].abs() + m[13].abs() + m[14].abs() + (m[15] - 1.0).abs()) <= POSE_TOL;

@@ -1,7 +1,9 @@
 //! Python bindings of orbhls: the extension module `orbhls._orbhls`, re-exported by the
 //! `orbhls` package (see `python/orbhls`).
 //!
-//! - [`model::PyModel`] (`orbhls.Model`): URDF models and the rigid-body algorithms.
+//! - [`model::PyModel`] (`orbhls.Model`): URDF models and the rigid-body algorithms, one state
+//!   at a time or batched over many (`rnea_batch`, `aba_batch`, `crba_batch`,
+//!   `frame_jacobian_batch`).
 //! - [`hls`] (`orbhls.M1`, `M2`, `M3`, `P0`, `P1`): the HLS modalities.
 //! - [`safety::PySupervisor`] (`orbhls.Supervisor`): the safety supervisor around a modality.
 //! - [`scenario::PyScenario`] (`orbhls.Scenario`): the TOML scenarios of `orbhls-sim` run on
@@ -17,6 +19,7 @@
 
 use pyo3::prelude::*;
 
+mod batch;
 mod convert;
 pub mod hls;
 pub mod model;

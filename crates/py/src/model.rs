@@ -2,13 +2,14 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArray3};
 use orbhls_core::algorithms as alg;
 use orbhls_core::lp::{decouple, LpData};
 use orbhls_core::spatial::{Se3, Vec3};
 use orbhls_core::{model_from_urdf_file, Data, Error, FrameId, Model, Root};
 use pyo3::prelude::*;
 
+use crate::batch;
 use crate::convert::{
     bool_arg, core_err, dmat_out, force_out, mat6_out, path_arg, pose_or_identity, pose_out,
     str_arg, vec_out, vector,
@@ -94,6 +95,15 @@ impl PyModel {
             f(&self.model, &mut ws)
         })
         .map_err(core_err)
+    }
+
+    /// Runs `f` on the algorithms' workspace with the GIL released (the batched calls).
+    pub(crate) fn with_data<T: Send>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&Model, &mut Data) -> T + Send,
+    ) -> T {
+        py.detach(|| f(&self.model, &mut self.lock().data))
     }
 
     /// Runs the decoupling at `q` for `frame` and hands the result to `f`.
@@ -450,6 +460,56 @@ impl PyModel {
         let fid = self.frame(frame)?;
         let j_g = self.with_lp(py, "generalized_jacobian", q, fid, |lp| lp.j_g.clone())?;
         Ok(dmat_out(py, &j_g))
+    }
+
+    /// Inverse dynamics at ``N`` states at once: row ``k`` of the result, shape (N, nv), is
+    /// ``rnea(q[k], v[k], a[k], base_pose[k])``. ``q`` has shape (N, nq), ``v`` and ``a``
+    /// (N, nv); ``base_pose`` is one 4x4 pose for all states or one per state, (N, 4, 4).
+    #[pyo3(signature = (q, v, a, base_pose = None))]
+    fn rnea_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+        base_pose: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        batch::rnea(self, py, q, v, a, base_pose)
+    }
+
+    /// Forward dynamics at ``N`` states at once: row ``k`` of the result, shape (N, nv), is
+    /// ``aba(q[k], v[k], tau[k], base_pose[k])`` (shapes as in ``rnea_batch``).
+    #[pyo3(signature = (q, v, tau, base_pose = None))]
+    fn aba_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        base_pose: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        batch::aba(self, py, q, v, tau, base_pose)
+    }
+
+    /// Joint-space inertia at ``N`` states at once, shape (N, nv, nv), from ``q`` of shape
+    /// (N, nq).
+    fn crba_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        batch::crba(self, py, q)
+    }
+
+    /// Body Jacobian of ``frame`` at ``N`` states at once, shape (N, 6, nv), from ``q`` of
+    /// shape (N, nq).
+    fn frame_jacobian_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        batch::frame_jacobian(self, py, q, frame)
     }
 
     fn __repr__(&self) -> String {

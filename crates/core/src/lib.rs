@@ -18,11 +18,13 @@ pub mod data;
 pub mod error;
 pub mod hls;
 pub mod integrate;
+mod joint_shape;
 pub mod linalg;
 pub mod lp;
 pub mod maps;
 pub mod model;
 pub mod safety;
+mod sincos;
 pub mod spatial;
 pub mod urdf;
 

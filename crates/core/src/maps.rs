@@ -13,7 +13,7 @@
 //! The external wrench `F_e` is given at the decoupling frame `{E}`, in `{E}`.
 
 use crate::algorithms::kinematics::local_poses;
-use crate::algorithms::rnea::rnea_after_poses;
+use crate::algorithms::rnea::rnea_with_wrench_after_poses;
 use crate::algorithms::{frame_jacobian_transpose_mul, rnea};
 use crate::data::Data;
 use crate::error::{check_len, Result};
@@ -53,11 +53,8 @@ pub(crate) fn theorem1_fixed_after_poses(
     frame: FrameId,
     tau: &mut [f64],
 ) {
-    rnea_after_poses(ogfm, data, &Se3::identity(), qd, qdd_star);
-    frame_jacobian_transpose_mul(ogfm, data, frame, f_e, tau);
-    for (t, id) in tau.iter_mut().zip(data.tau.iter()) {
-        *t = id - *t;
-    }
+    rnea_with_wrench_after_poses(ogfm, data, qd, qdd_star, frame, f_e);
+    tau.copy_from_slice(data.tau.as_slice());
 }
 
 /// Theorem 1 for the vehicle-manipulator, eq. (11) with i = 2, into `tau`:

@@ -9,12 +9,14 @@
 //! `V_b` the base body twist, linear first, in `{B}` (NOTES.md).
 
 use crate::error::{Error, Result};
+use crate::joint_shape::JointShape;
 use crate::spatial::{Force, Inertia, Mat3, Motion, Se3, Vec3};
 
 /// The motion a joint allows, about or along a unit axis in the joint frame.
 ///
-/// Axis-aligned joints get their own variants so that the recursive passes can skip the
-/// general Rodrigues formula.
+/// A revolute joint about a coordinate axis `±e_k` behind a pure-translation placement is
+/// recognized by the builder, and the recursive passes then use sparse formulas for its pose
+/// (no Rodrigues formula, four products per rotated 3-vector instead of nine).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointKind {
     /// Revolute about a unit axis `a`: motion subspace `S = [0; a]`.
@@ -83,7 +85,7 @@ impl JointKind {
 /// written out so that no matrix product is formed.
 #[inline]
 fn axis_rotation(a: &Vec3, q: f64) -> Mat3 {
-    let (s, c) = q.sin_cos();
+    let (s, c) = crate::sincos::sin_cos(q);
     let t = 1.0 - c;
     let (x, y, z) = (a.x, a.y, a.z);
     Mat3::new(
@@ -148,6 +150,10 @@ pub enum Root {
 }
 
 /// An immutable kinematic tree with inertias, limits and named frames.
+///
+/// Made by [`ModelBuilder`] (or the URDF loader); its fields are public for reading. Changing
+/// `joints` or `placements` afterwards is not supported: the builder derives the sparse pose
+/// forms of the recursive passes from them.
 #[derive(Clone, Debug)]
 pub struct Model {
     /// The robot's name.
@@ -172,6 +178,9 @@ pub struct Model {
     pub limits: Vec<JointLimits>,
     /// Named frames: every link under its own name, plus extra frames.
     pub frames: Vec<Frame>,
+    /// Sparse form of each body's parent-relative pose, derived from `joints` and
+    /// `placements` by the builder (`shapes[0]` unused).
+    pub(crate) shapes: Vec<JointShape>,
 }
 
 impl Model {
@@ -215,6 +224,9 @@ impl Model {
     #[inline]
     pub fn joint_pose(&self, i: usize, q: f64) -> Se3 {
         let x = &self.placements[i];
+        if let Some(pose) = self.shapes[i].pose(x, q) {
+            return pose;
+        }
         let pure_translation = x.rot == Mat3::identity();
         match &self.joints[i] {
             JointKind::Revolute { axis } => {
@@ -296,6 +308,7 @@ impl ModelBuilder {
                 body_names: vec![root_link.to_string()],
                 joint_names: Vec::new(),
                 limits: Vec::new(),
+                shapes: vec![JointShape::General],
                 frames: vec![Frame {
                     name: root_link.to_string(),
                     body: 0,
@@ -363,7 +376,9 @@ impl ModelBuilder {
         let m = &mut self.model;
         let body = m.parents.len();
         m.parents.push(pbody);
-        m.placements.push(pframe.compose(&origin));
+        let placement = pframe.compose(&origin);
+        m.shapes.push(JointShape::of(&kind, &placement));
+        m.placements.push(placement);
         m.joints.push(kind);
         m.inertias.push(inertia);
         m.body_names.push(link.to_string());

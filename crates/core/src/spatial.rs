@@ -18,6 +18,54 @@ pub type Vec6 = Vector6<f64>;
 /// 6x6 matrix of `f64`.
 pub type Mat6 = Matrix6<f64>;
 
+/// `a b + c`: one fused instruction where the target has FMA (a build with
+/// `-C target-cpu=native` on a recent x86-64 or any aarch64), the plain expression otherwise
+/// (without the instruction, `f64::mul_add` would be a slow library call).
+#[inline(always)]
+pub(crate) fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+    if cfg!(target_feature = "fma") {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
+/// `a b + c d`.
+#[inline(always)]
+fn dot2(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    mul_add(a, b, c * d)
+}
+
+/// `a × b`.
+#[inline(always)]
+pub(crate) fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    Vec3::new(
+        dot2(a.y, b.z, -a.z, b.y),
+        dot2(a.z, b.x, -a.x, b.z),
+        dot2(a.x, b.y, -a.y, b.x),
+    )
+}
+
+/// `R x`, written out with fused products.
+#[inline(always)]
+pub(crate) fn mul3(r: &Mat3, x: &Vec3) -> Vec3 {
+    Vec3::new(
+        mul_add(r.m11, x.x, dot2(r.m12, x.y, r.m13, x.z)),
+        mul_add(r.m21, x.x, dot2(r.m22, x.y, r.m23, x.z)),
+        mul_add(r.m31, x.x, dot2(r.m32, x.y, r.m33, x.z)),
+    )
+}
+
+/// `Rᵀ x`, written out with fused products.
+#[inline(always)]
+pub(crate) fn tr_mul3(r: &Mat3, x: &Vec3) -> Vec3 {
+    Vec3::new(
+        mul_add(r.m11, x.x, dot2(r.m21, x.y, r.m31, x.z)),
+        mul_add(r.m12, x.x, dot2(r.m22, x.y, r.m32, x.z)),
+        mul_add(r.m13, x.x, dot2(r.m23, x.y, r.m33, x.z)),
+    )
+}
+
 /// Skew-symmetric matrix `â` with `â b = a × b`.
 #[inline]
 pub fn hat3(a: &Vec3) -> Mat3 {
@@ -90,16 +138,16 @@ impl Motion {
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
         Motion::new(
-            self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
-            self.ang.cross(&m.ang),
+            cross(&self.ang, &m.lin) + cross(&self.lin, &m.ang),
+            cross(&self.ang, &m.ang),
         )
     }
     /// `ad*_self f = −ad_selfᵀ f = [ω × f; ω × n + v × f]`.
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
         Force::new(
-            self.ang.cross(&f.lin),
-            self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
+            cross(&self.ang, &f.lin),
+            cross(&self.ang, &f.ang) + cross(&self.lin, &f.lin),
         )
     }
     /// `ad_selfᵀ f`, the coadjoint term of the Euler-Poincaré equation (5).
@@ -297,7 +345,7 @@ impl Se3 {
     /// Composition `self ∘ o`.
     #[inline]
     pub fn compose(&self, o: &Se3) -> Se3 {
-        Se3::new(self.rot * o.rot, self.rot * o.trans + self.trans)
+        Se3::new(self.rot * o.rot, mul3(&self.rot, &o.trans) + self.trans)
     }
     /// `self⁻¹ ∘ o`, without forming the inverse.
     #[inline]
@@ -314,34 +362,34 @@ impl Se3 {
     /// Maps a point from child to parent coordinates.
     #[inline]
     pub fn act_point(&self, x: &Vec3) -> Vec3 {
-        self.rot * x + self.trans
+        mul3(&self.rot, x) + self.trans
     }
     /// `Ad_g V`: a twist in child coordinates expressed in parent coordinates.
     #[inline]
     pub fn act_motion(&self, m: &Motion) -> Motion {
-        let w = self.rot * m.ang;
-        Motion::new(self.rot * m.lin + self.trans.cross(&w), w)
+        let w = mul3(&self.rot, &m.ang);
+        Motion::new(mul3(&self.rot, &m.lin) + cross(&self.trans, &w), w)
     }
     /// `Ad_g⁻¹ V`: a twist in parent coordinates expressed in child coordinates.
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
         Motion::new(
-            self.rot.tr_mul(&(m.lin - self.trans.cross(&m.ang))),
-            self.rot.tr_mul(&m.ang),
+            tr_mul3(&self.rot, &(m.lin - cross(&self.trans, &m.ang))),
+            tr_mul3(&self.rot, &m.ang),
         )
     }
     /// `Ad_g^{-T} F`: a wrench in child coordinates expressed in parent coordinates.
     #[inline]
     pub fn act_force(&self, f: &Force) -> Force {
-        let fl = self.rot * f.lin;
-        Force::new(fl, self.rot * f.ang + self.trans.cross(&fl))
+        let fl = mul3(&self.rot, &f.lin);
+        Force::new(fl, mul3(&self.rot, &f.ang) + cross(&self.trans, &fl))
     }
     /// `Ad_gᵀ F`: a wrench in parent coordinates expressed in child coordinates.
     #[inline]
     pub fn act_inv_force(&self, f: &Force) -> Force {
         Force::new(
-            self.rot.tr_mul(&f.lin),
-            self.rot.tr_mul(&(f.ang - self.trans.cross(&f.lin))),
+            tr_mul3(&self.rot, &f.lin),
+            tr_mul3(&self.rot, &(f.ang - cross(&self.trans, &f.lin))),
         )
     }
     /// `Ad_g` as a 6x6 matrix `[[R, p̂R], [0, R]]`.
@@ -528,24 +576,38 @@ impl Inertia {
     #[inline]
     pub fn apply(&self, m: &Motion) -> Force {
         Force::new(
-            m.lin * self.mass + m.ang.cross(&self.h),
-            self.h.cross(&m.lin) + self.i_o * m.ang,
+            m.lin * self.mass + cross(&m.ang, &self.h),
+            cross(&self.h, &m.lin) + mul3(&self.i_o, &m.ang),
         )
     }
     /// The inertia expressed in the parent frame of `g` (`Ad_g^{-T} I Ad_g⁻¹`).
     #[inline]
     pub fn transformed(&self, g: &Se3) -> Inertia {
         // I_o' = R I_o Rᵀ + m S(p) − (ĥ' p̂ + p̂ ĥ'), h' = R h, with ĥ p̂ + p̂ ĥ = p hᵀ + h pᵀ − 2 (h·p) 1.
-        let rh = g.rot * self.h;
+        // Only the upper triangle is computed and mirrored, so I_o' is exactly symmetric
+        // (and M = Mᵀ holds exactly, not only to rounding).
+        let r = &g.rot;
+        let rh = mul3(r, &self.h);
         let p = &g.trans;
-        let rir = g.rot * self.i_o * g.rot.transpose();
-        let cross = p * rh.transpose() + rh * p.transpose() - Mat3::identity() * (2.0 * rh.dot(p));
-        let i_o = rir - cross + parallel_axis(p) * self.mass;
-        // Symmetrized so that M = Mᵀ holds exactly, not only to rounding.
+        let ir_t = self.i_o * r.transpose();
+        let diag = 2.0 * rh.dot(p) + self.mass * p.norm_squared();
+        let mut i_o = Mat3::zeros();
+        for a in 0..3 {
+            for b in a..3 {
+                let rir =
+                    r[(a, 0)] * ir_t[(0, b)] + r[(a, 1)] * ir_t[(1, b)] + r[(a, 2)] * ir_t[(2, b)];
+                let mut x = rir - (p[a] * rh[b] + rh[a] * p[b]) - self.mass * p[a] * p[b];
+                if a == b {
+                    x += diag;
+                }
+                i_o[(a, b)] = x;
+                i_o[(b, a)] = x;
+            }
+        }
         Inertia {
             mass: self.mass,
             h: rh + p * self.mass,
-            i_o: (i_o + i_o.transpose()) * 0.5,
+            i_o,
         }
     }
     /// The inertia in a child frame `g` given in this (parent) frame: `Ad_gᵀ I Ad_g`.
@@ -563,6 +625,28 @@ impl Inertia {
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hh);
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.i_o);
         m
+    }
+    /// The 6x6 product `I ad_V` by 3x3 blocks, with `V = [v; ω]`:
+    /// `[[m ω̂, m v̂ − ĥ ω̂], [ĥ ω̂, ĥ v̂ + I_o ω̂]]`, using `â b̂ = b aᵀ − (a·b) 1` and
+    /// `I_o ω̂ = −(ω̂ I_o)ᵀ` (`I_o` symmetric).
+    pub fn mul_ad(&self, m: &Motion) -> Mat6 {
+        let (v, w, h) = (&m.lin, &m.ang, &self.h);
+        let hat_hat = |a: &Vec3, b: &Vec3| b * a.transpose() - Mat3::identity() * a.dot(b);
+        let wi = Mat3::from_columns(&[
+            cross(w, &self.i_o.column(0).into_owned()),
+            cross(w, &self.i_o.column(1).into_owned()),
+            cross(w, &self.i_o.column(2).into_owned()),
+        ]);
+        let hw = hat_hat(h, w);
+        let mut out = Mat6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(hat3(w) * self.mass));
+        out.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(hat3(v) * self.mass - hw));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&hw);
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(hat_hat(h, v) - wi.transpose()));
+        out
     }
     /// Kinetic energy `½ Vᵀ I V`.
     #[inline]
@@ -595,6 +679,18 @@ impl std::ops::AddAssign for Inertia {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mul_ad_equals_the_matrix_product() {
+        let i = Inertia::from_com(
+            2.5,
+            Vec3::new(0.1, -0.3, 0.2),
+            Mat3::new(0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.25),
+        );
+        let m = Motion::new(Vec3::new(0.7, -1.1, 0.4), Vec3::new(-0.2, 0.5, 1.3));
+        let d = i.mul_ad(&m) - i.to_matrix() * m.ad_matrix();
+        assert!(d.norm() < 1e-14, "{d}");
+    }
 
     fn pose() -> Se3 {
         Se3::new(

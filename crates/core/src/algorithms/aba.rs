@@ -54,7 +54,10 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
         let p = model.parents[i];
         data.ia[p] += data.li_m_i[i].act_inertia_matrix(&ia);
-        data.pa[p] += data.li_m_i[i].act_force(&Force::from_vec6(&pa)).to_vec6();
+        let x = &data.li_m_i[i];
+        data.pa[p] += model.shapes[i]
+            .act_force(x, &Force::from_vec6(&pa))
+            .to_vec6();
     }
 }
 
@@ -71,7 +74,8 @@ fn accelerations(model: &Model, data: &mut Data, base: &Se3, tau: &[f64]) -> Res
         offset
     };
     for i in 1..model.nbodies() {
-        let ap = data.li_m_i[i].act_inv_motion(&data.a[model.parents[i]]) + data.c[i];
+        let x = &data.li_m_i[i];
+        let ap = model.shapes[i].act_inv_motion(x, &data.a[model.parents[i]]) + data.c[i];
         let qdd = (data.uu[i] - data.u[i].dot(&ap.to_vec6())) / data.d[i];
         let s = model.joints[i].subspace();
         data.a[i] = ap + s * qdd;

@@ -27,7 +27,7 @@ pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
     data.ycrb[0] = model.inertias[0];
     for i in 1..nb {
         data.ycrb[i] = model.inertias[i].transformed(&data.o_m_i[i]);
-        data.s_o[i] = data.o_m_i[i].act_motion(&model.joints[i].subspace());
+        data.s_o[i] = model.shapes[i].act_subspace(&model.joints[i], &data.o_m_i[i]);
     }
     for i in (1..nb).rev() {
         let yi = data.ycrb[i];

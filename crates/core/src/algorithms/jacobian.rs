@@ -9,7 +9,7 @@ use crate::algorithms::{check_q, check_v};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::{FrameId, Model};
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{Force, Motion, Se3, Vec3};
 
 /// Body Jacobian of `frame` into `data.j` (6 x nv).
 pub fn frame_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Result<()> {
@@ -33,7 +33,7 @@ pub fn spatial_frame_jacobian(
     check_q(model, q)?;
     check_frame(model, frame)?;
     poses(model, data, q);
-    data.j.fill(0.0);
+    data.j.as_mut_slice().fill(0.0);
     if model.is_floating() {
         for c in 0..6 {
             data.j[(c, c)] = 1.0;
@@ -41,7 +41,7 @@ pub fn spatial_frame_jacobian(
     }
     let mut k = model.frames[frame.0].body;
     while k > 0 {
-        let s_o = data.o_m_i[k].act_motion(&model.joints[k].subspace());
+        let s_o = model.shapes[k].act_subspace(&model.joints[k], &data.o_m_i[k]);
         s_o.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
         k = model.parents[k];
     }
@@ -65,7 +65,7 @@ pub fn frame_jacobian_time_derivative(
     jacobian_from_poses(model, data, frame);
     let g_f = frame_pose_root(model, data, frame);
     let v_f = frame_twist(model, data, frame);
-    data.dj.fill(0.0);
+    data.dj.as_mut_slice().fill(0.0);
     if model.is_floating() {
         let w = g_f.act_inv_motion(&data.v[0]) - v_f;
         for c in 0..6 {
@@ -122,7 +122,7 @@ pub fn frame_jacobian_transpose_mul(
     let mut k = fr.body;
     while k > 0 {
         tau[k - 1] = model.joints[k].project(&w);
-        w = data.li_m_i[k].act_force(&w);
+        w = model.shapes[k].act_force(&data.li_m_i[k], &w);
         k = model.parents[k];
     }
     w
@@ -131,20 +131,32 @@ pub fn frame_jacobian_transpose_mul(
 /// Fills `data.j` after the pose pass.
 pub(crate) fn jacobian_from_poses(model: &Model, data: &mut Data, frame: FrameId) {
     let g_f = frame_pose_root(model, data, frame);
-    data.j.fill(0.0);
+    data.j.as_mut_slice().fill(0.0);
     if model.is_floating() {
-        for c in 0..6 {
-            let mut e = [0.0; 6];
-            e[c] = 1.0;
-            let col = g_f.act_inv_motion(&Motion::from_slice(&e));
-            col.write_to(data.j.column_mut(c).as_mut_slice());
-        }
+        base_columns(&g_f, data.j.as_mut_slice());
     }
+    // J_k = Ad_{g_f⁻¹} (Ad_{g_k} S_k): the joint axis in the root frame, then in the frame.
     let mut k = model.frames[frame.0].body;
     while k > 0 {
-        let s_o = data.o_m_i[k].act_motion(&model.joints[k].subspace());
+        let s_o = model.shapes[k].act_subspace(&model.joints[k], &data.o_m_i[k]);
         let col = g_f.act_inv_motion(&s_o);
         col.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
         k = model.parents[k];
+    }
+}
+
+/// The base columns `J_b = Ad_{g_f⁻¹} = [[Rᵀ, −Rᵀ p̂], [0, Rᵀ]]` into the first 36 entries of
+/// the column-major `j` (6 rows).
+#[inline]
+fn base_columns(g_f: &Se3, j: &mut [f64]) {
+    let rt = g_f.rot.transpose();
+    for c in 0..3 {
+        let e = Vec3::ith(c, 1.0);
+        let lin = rt.column(c);
+        // −Rᵀ (p × e_c) = −Rᵀ p̂ e_c
+        let ang_lin = -(rt * g_f.trans.cross(&e));
+        j[6 * c..6 * c + 3].copy_from_slice(lin.as_slice());
+        j[6 * (c + 3)..6 * (c + 3) + 3].copy_from_slice(ang_lin.as_slice());
+        j[6 * (c + 3) + 3..6 * (c + 3) + 6].copy_from_slice(lin.as_slice());
     }
 }

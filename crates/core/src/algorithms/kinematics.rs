@@ -47,7 +47,7 @@ pub fn forward_kinematics_acceleration(
     for i in 1..model.nbodies() {
         let k = model.v_index(i);
         let s = model.joints[i].subspace();
-        let ap = data.li_m_i[i].act_inv_motion(&data.a[model.parents[i]]);
+        let ap = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents[i]]);
         data.a[i] = ap + s * a[k] + data.v[i].cross_motion(&(s * v[k]));
     }
     Ok(())
@@ -70,7 +70,7 @@ pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.nbodies() {
         let li = model.joint_pose(i, q[i - 1]);
         data.li_m_i[i] = li;
-        data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&li);
+        data.o_m_i[i] = model.shapes[i].compose_onto(&data.o_m_i[model.parents[i]], &li);
     }
 }
 
@@ -87,7 +87,7 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.v[0] = base_motion(model, v);
     for i in 1..model.nbodies() {
-        let vp = data.li_m_i[i].act_inv_motion(&data.v[model.parents[i]]);
+        let vp = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.v[model.parents[i]]);
         data.v[i] = vp + model.joints[i].motion(v[model.v_index(i)]);
     }
 }

@@ -63,11 +63,12 @@ pub(crate) fn locked_inertia_derivative_after_composites(
     data: &mut Data,
     qd: &[f64],
 ) -> Mat6 {
-    let mut dm = Mat6::zeros();
+    // Ṁ_b = −(X + Xᵀ) with X = Σ_k q̇_k I^C_k ad_{s_k}.
+    let mut x = Mat6::zeros();
     for k in 1..model.nbodies() {
-        let x = data.ycrb[k].to_matrix() * data.s_o[k].ad_matrix();
-        dm -= (x + x.transpose()) * qd[k - 1];
+        x += data.ycrb[k].mul_ad(&data.s_o[k]) * qd[k - 1];
     }
+    let dm = -(x + x.transpose());
     data.dm_b = dm;
     dm
 }

@@ -5,12 +5,12 @@
 //! acceleration offset `−Rᵀ g`. For a floating base, `a[0..6]` is the base acceleration `V̇_b`
 //! and `τ[0..6]` the base wrench (force first, in `{B}`) that produces it.
 
-use crate::algorithms::kinematics::{base_motion, local_poses, velocities};
+use crate::algorithms::kinematics::{base_motion, local_poses};
 use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::Result;
-use crate::model::Model;
-use crate::spatial::{Motion, Se3};
+use crate::model::{FrameId, Model};
+use crate::spatial::{Force, Inertia, Motion, Se3};
 
 /// Inverse dynamics with gravity; result in `data.tau`. Updates the parent-relative poses
 /// `data.li_m_i`, the twists and the body wrenches, not the root-frame poses. `base` is the root's pose in the
@@ -27,15 +27,8 @@ pub fn rnea(
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
     local_poses(model, data, q);
-    velocities(model, data, v);
     passes(model, data, v, Some(a), gravity_offset(model, base));
     Ok(())
-}
-
-/// [`rnea`] on parent-relative poses already in `data.li_m_i` (lengths checked by the caller).
-pub(crate) fn rnea_after_poses(model: &Model, data: &mut Data, base: &Se3, v: &[f64], a: &[f64]) {
-    velocities(model, data, v);
-    passes(model, data, v, Some(a), gravity_offset(model, base));
 }
 
 /// The velocity bias `c(q, v)` alone (no gravity, zero acceleration); result in `data.tau`.
@@ -43,7 +36,6 @@ pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Resu
     check_q(model, q)?;
     check_v(model, "v", v)?;
     local_poses(model, data, q);
-    velocities(model, data, v);
     passes(model, data, v, None, Motion::zero());
     Ok(())
 }
@@ -59,7 +51,33 @@ pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]
     Ok(())
 }
 
-/// RNEA after the pose and twist passes (`data.li_m_i`, `data.v` up to date).
+/// [`rnea`] on the parent-relative poses already in `data.li_m_i` (lengths checked by the
+/// caller), with an external wrench `f_e` acting on the robot at `frame` (in
+/// that frame): `τ = M a + c + g − Jᵀ F_e`, the wrench entering the backward pass instead of
+/// a separate Jacobian-transpose walk (paper eq. 13 for the facility arm).
+pub(crate) fn rnea_with_wrench_after_poses(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    a: &[f64],
+    frame: FrameId,
+    f_e: &Force,
+) {
+    forward(
+        model,
+        data,
+        v,
+        Some(a),
+        gravity_offset(model, &Se3::identity()),
+    );
+    let fr = &model.frames[frame.0];
+    let w = fr.placement.act_force(f_e);
+    data.f[fr.body] -= w;
+    backward(model, data);
+}
+
+/// RNEA after the pose pass (`data.li_m_i` up to date): one forward pass for twists,
+/// accelerations and body wrenches, then the backward pass.
 pub(crate) fn passes(
     model: &Model,
     data: &mut Data,
@@ -67,18 +85,27 @@ pub(crate) fn passes(
     a: Option<&[f64]>,
     a0_offset: Motion,
 ) {
-    let nb = model.nbodies();
-    data.a[0] = a.map_or(Motion::zero(), |a| base_motion(model, a)) + a0_offset;
-    data.f[0] = body_wrench(model, data, 0);
-    for i in 1..nb {
-        let k = model.v_index(i);
-        let joint = &model.joints[i];
-        let ap = data.li_m_i[i].act_inv_motion(&data.a[model.parents[i]]);
-        let qdd = a.map_or(0.0, |a| a[k]);
-        data.a[i] = ap + joint.motion(qdd) + joint.velocity_product(&data.v[i], v[k]);
-        data.f[i] = body_wrench(model, data, i);
-    }
+    forward(model, data, v, a, a0_offset);
     backward(model, data);
+}
+
+/// The forward pass: twists, accelerations and body wrenches of every body.
+fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offset: Motion) {
+    data.v[0] = base_motion(model, v);
+    data.a[0] = a.map_or(Motion::zero(), |a| base_motion(model, a)) + a0_offset;
+    data.f[0] = body_wrench(&model.inertias[0], &data.v[0], &data.a[0]);
+    for i in 1..model.nbodies() {
+        let (p, k) = (model.parents[i], model.v_index(i));
+        let (shape, joint, x) = (model.shapes[i], &model.joints[i], &data.li_m_i[i]);
+        let qdd = a.map_or(0.0, |a| a[k]);
+        let vi = shape.act_inv_motion(x, &data.v[p]) + shape.motion(joint, v[k]);
+        let ai = shape.act_inv_motion(x, &data.a[p])
+            + shape.motion(joint, qdd)
+            + shape.velocity_product(joint, &vi, v[k]);
+        data.f[i] = body_wrench(&model.inertias[i], &vi, &ai);
+        data.v[i] = vi;
+        data.a[i] = ai;
+    }
 }
 
 /// RNEA with zero velocity and acceleration (gravity only).
@@ -86,7 +113,7 @@ fn passes_static(model: &Model, data: &mut Data, a0_offset: Motion) {
     data.a[0] = a0_offset;
     data.f[0] = model.inertias[0].apply(&data.a[0]);
     for i in 1..model.nbodies() {
-        data.a[i] = data.li_m_i[i].act_inv_motion(&data.a[model.parents[i]]);
+        data.a[i] = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents[i]]);
         data.f[i] = model.inertias[i].apply(&data.a[i]);
     }
     backward(model, data);
@@ -94,9 +121,8 @@ fn passes_static(model: &Model, data: &mut Data, a0_offset: Motion) {
 
 /// `F_i = I_i V̇_i + V_i ×* I_i V_i`.
 #[inline]
-fn body_wrench(model: &Model, data: &Data, i: usize) -> crate::spatial::Force {
-    let inertia = &model.inertias[i];
-    inertia.apply(&data.a[i]) + data.v[i].cross_force(&inertia.apply(&data.v[i]))
+fn body_wrench(inertia: &Inertia, v: &Motion, a: &Motion) -> Force {
+    inertia.apply(a) + v.cross_force(&inertia.apply(v))
 }
 
 /// Backward pass: joint torques and, for a floating base, the base wrench.
@@ -104,8 +130,8 @@ fn body_wrench(model: &Model, data: &Data, i: usize) -> crate::spatial::Force {
 fn backward(model: &Model, data: &mut Data) {
     for i in (1..model.nbodies()).rev() {
         let k = model.v_index(i);
-        data.tau[k] = model.joints[i].project(&data.f[i]);
-        let fp = data.li_m_i[i].act_force(&data.f[i]);
+        data.tau[k] = model.shapes[i].project(&model.joints[i], &data.f[i]);
+        let fp = model.shapes[i].act_force(&data.li_m_i[i], &data.f[i]);
         data.f[model.parents[i]] += fp;
     }
     if model.is_floating() {

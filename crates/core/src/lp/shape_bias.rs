@@ -1,7 +1,6 @@
 //! Shape bias `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7; NOTES.md), from the velocity bias
 //! `c = [c_b; c_q]` of the floating robot (RNEA with zero acceleration, no gravity).
 
-use crate::algorithms::kinematics::velocities;
 use crate::algorithms::rnea::passes;
 use crate::data::Data;
 use crate::lp::LpData;
@@ -14,7 +13,6 @@ pub fn shape_bias(model: &Model, data: &mut Data, lp: &mut LpData, qd: &[f64]) {
     let n = model.nq();
     lp.v_b.write_to(&mut lp.v_full.as_mut_slice()[..6]);
     lp.v_full.as_mut_slice()[6..].copy_from_slice(qd);
-    velocities(model, data, lp.v_full.as_slice());
     passes(model, data, lp.v_full.as_slice(), None, Motion::zero());
     lp.c_b = Force::from_slice(&data.tau.as_slice()[..6]);
     let cb = lp.c_b.to_vec6();

@@ -20,7 +20,8 @@ pub struct Data {
     pub v: Vec<Motion>,
     /// Body acceleration of each body, in its own frame (RNEA: gravity offset included).
     pub a: Vec<Motion>,
-    /// RNEA: wrench transmitted by each body's joint, in the body frame.
+    /// RNEA: wrench transmitted by each body's joint, in the body frame (for a fixed base,
+    /// `f[0]` is not computed).
     pub f: Vec<Force>,
     /// Joint motion subspace of each body, in the root frame.
     pub s_o: Vec<Motion>,

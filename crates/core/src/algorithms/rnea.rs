@@ -93,7 +93,12 @@ pub(crate) fn passes(
 fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offset: Motion) {
     data.v[0] = base_motion(model, v);
     data.a[0] = a.map_or(Motion::zero(), |a| base_motion(model, a)) + a0_offset;
-    data.f[0] = body_wrench(&model.inertias[0], &data.v[0], &data.a[0]);
+    // A fixed root's wrench is the base reaction, which no output needs.
+    data.f[0] = if model.is_floating() {
+        body_wrench(&model.inertias[0], &data.v[0], &data.a[0])
+    } else {
+        Force::zero()
+    };
     for i in 1..model.nbodies() {
         let (p, k) = (model.parents[i], model.v_index(i));
         let (shape, joint, x) = (model.shapes[i], &model.joints[i], &data.li_m_i[i]);
@@ -131,8 +136,11 @@ fn backward(model: &Model, data: &mut Data) {
     for i in (1..model.nbodies()).rev() {
         let k = model.v_index(i);
         data.tau[k] = model.shapes[i].project(&model.joints[i], &data.f[i]);
-        let fp = model.shapes[i].act_force(&data.li_m_i[i], &data.f[i]);
-        data.f[model.parents[i]] += fp;
+        let p = model.parents[i];
+        if p > 0 || model.is_floating() {
+            let fp = model.shapes[i].act_force(&data.li_m_i[i], &data.f[i]);
+            data.f[p] += fp;
+        }
     }
     if model.is_floating() {
         let f0 = data.f[0];

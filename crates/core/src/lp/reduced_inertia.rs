@@ -15,14 +15,19 @@ pub fn reduced_inertia(model: &Model, data: &Data, lp: &mut LpData) -> Result<()
     let (m_bq, a_l) = (lp.m_bq.as_slice(), lp.a_l.as_slice());
     // Column-major storage: column c of a 6 x n block is [6c, 6c + 6). Λ_q is symmetric by
     // construction (M_bqᵀ M_b⁻¹ M_bq); the lower triangle is computed and mirrored.
-    for c in 0..n {
-        let a_c = &a_l[6 * c..6 * c + 6];
-        for r in c..n {
-            let b_r = &m_bq[6 * r..6 * r + 6];
-            let coupling: f64 = b_r.iter().zip(a_c).map(|(b, a)| b * a).sum();
-            let s = m[(c + 6) * nv + r + 6] - coupling;
-            lp.lambda_q[(r, c)] = s;
-            lp.lambda_q[(c, r)] = s;
+    let lambda = lp.lambda_q.as_mut_slice();
+    for (c, a_c) in a_l.chunks_exact(6).enumerate() {
+        let m_c = &m[(c + 6) * nv + 6..(c + 7) * nv];
+        for (r, b_r) in m_bq.chunks_exact(6).enumerate().skip(c) {
+            let coupling = b_r[0] * a_c[0]
+                + b_r[1] * a_c[1]
+                + b_r[2] * a_c[2]
+                + b_r[3] * a_c[3]
+                + b_r[4] * a_c[4]
+                + b_r[5] * a_c[5];
+            let s = m_c[r] - coupling;
+            lambda[r + c * n] = s;
+            lambda[c + r * n] = s;
         }
     }
     lp.lambda_chol.copy_from(&lp.lambda_q);

@@ -583,20 +583,37 @@ impl Inertia {
     /// The inertia expressed in the parent frame of `g` (`Ad_g^{-T} I Ad_g⁻¹`).
     #[inline]
     pub fn transformed(&self, g: &Se3) -> Inertia {
-        // I_o' = R I_o Rᵀ + m S(p) − (ĥ' p̂ + p̂ ĥ'), h' = R h, with ĥ p̂ + p̂ ĥ = p hᵀ + h pᵀ − 2 (h·p) 1.
-        // Only the upper triangle is computed and mirrored, so I_o' is exactly symmetric
-        // (and M = Mᵀ holds exactly, not only to rounding).
+        // Rotated: I_o' = R I_o Rᵀ, h' = R h (upper triangle computed and mirrored, so that
+        // I_o' is exactly symmetric and M = Mᵀ holds exactly, not only to rounding).
         let r = &g.rot;
-        let rh = mul3(r, &self.h);
-        let p = &g.trans;
         let ir_t = self.i_o * r.transpose();
-        let diag = 2.0 * rh.dot(p) + self.mass * p.norm_squared();
-        let mut i_o = Mat3::zeros();
+        let mut rir = Mat3::zeros();
         for a in 0..3 {
             for b in a..3 {
-                let rir =
+                let x =
                     r[(a, 0)] * ir_t[(0, b)] + r[(a, 1)] * ir_t[(1, b)] + r[(a, 2)] * ir_t[(2, b)];
-                let mut x = rir - (p[a] * rh[b] + rh[a] * p[b]) - self.mass * p[a] * p[b];
+                rir[(a, b)] = x;
+                rir[(b, a)] = x;
+            }
+        }
+        let rotated = Inertia {
+            mass: self.mass,
+            h: mul3(r, &self.h),
+            i_o: rir,
+        };
+        rotated.translated(&g.trans)
+    }
+    /// The inertia in a frame whose origin is at `−p` from this one, axes parallel (the
+    /// parent frame of a pure translation `p`): `h' = h + m p`,
+    /// `I_o' = I_o + m S(p) − (ĥ p̂ + p̂ ĥ)` with `ĥ p̂ + p̂ ĥ = p hᵀ + h pᵀ − 2 (h·p) 1`.
+    #[inline]
+    pub(crate) fn translated(&self, p: &Vec3) -> Inertia {
+        let h = &self.h;
+        let diag = 2.0 * h.dot(p) + self.mass * p.norm_squared();
+        let mut i_o = self.i_o;
+        for a in 0..3 {
+            for b in a..3 {
+                let mut x = i_o[(a, b)] - (p[a] * h[b] + h[a] * p[b]) - self.mass * p[a] * p[b];
                 if a == b {
                     x += diag;
                 }
@@ -606,7 +623,7 @@ impl Inertia {
         }
         Inertia {
             mass: self.mass,
-            h: rh + p * self.mass,
+            h: h + p * self.mass,
             i_o,
         }
     }

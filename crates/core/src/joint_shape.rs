@@ -233,24 +233,21 @@ fn rot(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
 }
 
 /// `R_k I R_kᵀ` for a symmetric `I`: only the plane `(i, j)` mixes.
-#[inline(always)]
+#[inline]
 fn rotate_symmetric(k: usize, c: f64, s: f64, m: &Mat3) -> Mat3 {
     let (i, j) = plane(k);
     let (ii, jj, ij) = (m[(i, i)], m[(j, j)], m[(i, j)]);
-    let (ik, jk) = (m[(i, k)], m[(j, k)]);
+    let (ik, jk, kk) = (m[(i, k)], m[(j, k)], m[(k, k)]);
     let (cc, ss, cs) = (c * c, s * s, c * s);
-    let mut out = *m;
-    out[(i, i)] = cc * ii - 2.0 * cs * ij + ss * jj;
-    out[(j, j)] = ss * ii + 2.0 * cs * ij + cc * jj;
-    let x = cs * (ii - jj) + (cc - ss) * ij;
-    out[(i, j)] = x;
-    out[(j, i)] = x;
-    let (xi, xj) = (c * ik - s * jk, s * ik + c * jk);
-    out[(i, k)] = xi;
-    out[(k, i)] = xi;
-    out[(j, k)] = xj;
-    out[(k, j)] = xj;
-    out
+    let ii2 = cc * ii - 2.0 * cs * ij + ss * jj;
+    let jj2 = ss * ii + 2.0 * cs * ij + cc * jj;
+    let ij2 = cs * (ii - jj) + (cc - ss) * ij;
+    let (ik2, jk2) = (c * ik - s * jk, s * ik + c * jk);
+    match k {
+        0 => Mat3::new(kk, ik2, jk2, ik2, ii2, ij2, jk2, ij2, jj2),
+        1 => Mat3::new(jj2, jk2, ij2, jk2, kk, ik2, ij2, ik2, ii2),
+        _ => Mat3::new(ii2, ij2, ik2, ij2, jj2, jk2, ik2, jk2, kk),
+    }
 }
 
 /// `R_kᵀ x`.

@@ -608,24 +608,25 @@ impl Inertia {
     /// `I_o' = I_o + m S(p) − (ĥ p̂ + p̂ ĥ)` with `ĥ p̂ + p̂ ĥ = p hᵀ + h pᵀ − 2 (h·p) 1`.
     #[inline]
     pub(crate) fn translated(&self, p: &Vec3) -> Inertia {
-        let h = &self.h;
-        let diag = 2.0 * h.dot(p) + self.mass * p.norm_squared();
-        let mut i_o = self.i_o;
-        for a in 0..3 {
-            for b in a..3 {
-                let mut x = i_o[(a, b)] - (p[a] * h[b] + h[a] * p[b]) - self.mass * p[a] * p[b];
-                if a == b {
-                    x += diag;
-                }
-                i_o[(a, b)] = x;
-                i_o[(b, a)] = x;
-            }
-        }
-        Inertia {
-            mass: self.mass,
-            h: h + p * self.mass,
-            i_o,
-        }
+        // Entry by entry: I_ab − p_a (m p_b + h_b) − h_a p_b, plus 2 h·p + m |p|² on the
+        // diagonal.
+        let (m, h, i) = (self.mass, &self.h, &self.i_o);
+        let g = p * m + h;
+        let d = 2.0 * h.dot(p) + m * p.norm_squared();
+        let off = |a: usize, b: usize| i[(a, b)] - p[a] * g[b] - h[a] * p[b];
+        let (i01, i02, i12) = (off(0, 1), off(0, 2), off(1, 2));
+        let i_o = Mat3::new(
+            off(0, 0) + d,
+            i01,
+            i02,
+            i01,
+            off(1, 1) + d,
+            i12,
+            i02,
+            i12,
+            off(2, 2) + d,
+        );
+        Inertia { mass: m, h: g, i_o }
     }
     /// The inertia in a child frame `g` given in this (parent) frame: `Ad_gᵀ I Ad_g`.
     #[inline]

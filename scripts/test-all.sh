@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of orbhls on a fresh machine: Rust tests, lints, docs, the examples, the
-# shipped scenarios, the fuzz targets, and the Python package built into a fresh virtual
-# environment.
+# shipped scenarios, the fuzz targets, the counted instructions, and the Python package built
+# into a fresh virtual environment.
 # Usage: scripts/test-all.sh   (from anywhere; needs cargo and python3 >= 3.11)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +35,14 @@ fi
 
 step "fuzzing: each cargo fuzz target for 60 s (scripts/fuzz.sh)"
 scripts/fuzz.sh 60
+
+step "counted instructions against benches/instructions.txt (valgrind)"
+if ! command -v valgrind > /dev/null; then
+  echo "installing valgrind"
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq valgrind > /dev/null
+  else sudo apt-get update -qq && sudo apt-get install -y -qq valgrind > /dev/null; fi
+fi
+benches/instructions.sh
 
 step "Python package in a fresh virtual environment"
 venv="$(mktemp -d)/venv"

@@ -27,8 +27,6 @@ pub struct Data {
     pub s_o: Vec<Motion>,
     /// Composite (subtree) inertia of each body, in the root frame.
     pub ycrb: Vec<Inertia>,
-    /// CRBA: composite (subtree) inertia of each body, in its own frame.
-    pub ic: Vec<Inertia>,
     /// ABA: articulated inertia of each body (body frame).
     pub ia: Vec<Mat6>,
     /// ABA: articulated bias force of each body (body frame).
@@ -73,7 +71,6 @@ impl Data {
             f: vec![Force::zero(); nb],
             s_o: vec![Motion::zero(); nb],
             ycrb: vec![Inertia::zero(); nb],
-            ic: vec![Inertia::zero(); nb],
             ia: vec![Mat6::zeros(); nb],
             pa: vec![Vec6::zeros(); nb],
             u: vec![Vec6::zeros(); nb],

@@ -10,7 +10,7 @@
 
 use crate::model::JointKind;
 use crate::sincos::sin_cos;
-use crate::spatial::{cross, mul_add, Force, Inertia, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{cross, mul_add, Force, Mat3, Motion, Se3, Vec3};
 
 /// How the pose of a body in its parent is formed and applied (derived by the model builder
 /// from the joint and its placement).
@@ -138,35 +138,6 @@ impl JointShape {
         }
     }
 
-    /// The child's spatial inertia `I` expressed in the parent: `Ad_X^{-T} I Ad_X⁻¹`.
-    #[inline(always)]
-    pub(crate) fn inertia_to_parent(self, x: &Se3, i: &Inertia) -> Inertia {
-        match self {
-            JointShape::AxisRotation { k, .. } => {
-                let (c, s) = cos_sin(k, &x.rot);
-                let rotated = Inertia {
-                    mass: i.mass,
-                    h: rot(k, c, s, &i.h),
-                    i_o: rotate_symmetric(k, c, s, &i.i_o),
-                };
-                rotated.translated(&x.trans)
-            }
-            JointShape::General => i.transformed(x),
-        }
-    }
-
-    /// `I S`: the momentum of the body moving along the joint at unit rate.
-    #[inline(always)]
-    pub(crate) fn inertia_times_subspace(self, joint: &JointKind, i: &Inertia) -> Force {
-        match self {
-            // S = [0; ±e_k]: I S = ±[e_k × h; I_o e_k].
-            JointShape::AxisRotation { k, sign } => {
-                Force::new(cross_axis(k, &i.h) * -sign, i.i_o.column(k) * sign)
-            }
-            JointShape::General => i.apply(&joint.subspace()),
-        }
-    }
-
     /// `g ∘ X` for a parent pose `g` (the root-frame pose of the child).
     #[inline(always)]
     pub(crate) fn compose_onto(self, g: &Se3, x: &Se3) -> Se3 {
@@ -232,24 +203,6 @@ fn rot(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
     }
 }
 
-/// `R_k I R_kᵀ` for a symmetric `I`: only the plane `(i, j)` mixes.
-#[inline]
-fn rotate_symmetric(k: usize, c: f64, s: f64, m: &Mat3) -> Mat3 {
-    let (i, j) = plane(k);
-    let (ii, jj, ij) = (m[(i, i)], m[(j, j)], m[(i, j)]);
-    let (ik, jk, kk) = (m[(i, k)], m[(j, k)], m[(k, k)]);
-    let (cc, ss, cs) = (c * c, s * s, c * s);
-    let ii2 = cc * ii - 2.0 * cs * ij + ss * jj;
-    let jj2 = ss * ii + 2.0 * cs * ij + cc * jj;
-    let ij2 = cs * (ii - jj) + (cc - ss) * ij;
-    let (ik2, jk2) = (c * ik - s * jk, s * ik + c * jk);
-    match k {
-        0 => Mat3::new(kk, ik2, jk2, ik2, ii2, ij2, jk2, ij2, jj2),
-        1 => Mat3::new(jj2, jk2, ij2, jk2, kk, ik2, ij2, ik2, ii2),
-        _ => Mat3::new(ii2, ij2, ik2, ij2, jj2, jk2, ik2, jk2, kk),
-    }
-}
-
 /// `R_kᵀ x`.
 #[inline]
 fn rot_t(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
@@ -300,16 +253,6 @@ mod tests {
                     - joint.velocity_product(&m, qd).to_vec6();
                 assert!(d.norm() < 1e-15);
                 assert!((shape.project(&joint, &f) - joint.project(&f)).abs() < 1e-15);
-                let inertia = Inertia::from_com(
-                    1.7,
-                    Vec3::new(0.05, -0.1, 0.2),
-                    Mat3::new(0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.25),
-                );
-                let a = shape.inertia_to_parent(&x, &inertia).to_matrix();
-                let b = inertia.transformed(&x).to_matrix();
-                assert!((a - b).norm() < 1e-14, "{}", (a - b).norm());
-                let a = shape.inertia_times_subspace(&joint, &inertia).to_vec6();
-                assert!((a - inertia.apply(&joint.subspace()).to_vec6()).norm() < 1e-15);
             }
         }
     }

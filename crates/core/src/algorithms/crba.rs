@@ -1,66 +1,22 @@
 //! Composite-rigid-body algorithm: the joint-space inertia `M(q)` (eq. 1) or, for a floating
 //! base, `M̂(q) = [[M_b, M_bq], [M_bqᵀ, M_q]]` (eq. 3), all at `{B}`.
 //!
-//! [`crba`] works in body frames (Featherstone): composite inertias
-//! `I^C_λ(i) += Ad_{X_i}^{-T} I^C_i Ad_{X_i}⁻¹` from the leaves in, then for each joint the
-//! wrench `F = I^C_i S_i` carried towards the root, `M_{ji} = S_jᵀ F` at every support `j`,
-//! `M_bq[:, i] = F` at the root and `M_b = I^C_0` (the locked inertia). The decoupling uses
-//! the root-frame form instead ([`composite_inertias`], [`fill_mass_matrix`]), whose composite
-//! inertias and axes also give `Ṁ_b`: `M_{ji} = s_jᵀ I^C_i s_i` with everything in `{B}`.
+//! In the root frame: composite inertias `I^C_i = Σ_{k ∈ subtree(i)} I_k`, then
+//! `M_{ji} = s_jᵀ I^C_i s_i` for `j` supporting `i`, and `M_bq[:, i] = I^C_i s_i`,
+//! `M_b = I^C_0` (the locked inertia).
 
 use crate::algorithms::check_q;
-use crate::algorithms::kinematics::local_poses;
+use crate::algorithms::kinematics::poses;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
 
-/// Joint-space inertia into `data.m` (and the locked inertia into `data.m_b`); updates the
-/// parent-relative poses `data.li_m_i` and the body-frame composite inertias `data.ic`.
+/// Joint-space inertia into `data.m` (and the locked inertia into `data.m_b`).
 pub fn crba(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     check_q(model, q)?;
-    local_poses(model, data, q);
-    let nb = model.nbodies();
-    data.ic.copy_from_slice(&model.inertias);
-    for i in (1..nb).rev() {
-        let y = model.shapes[i].inertia_to_parent(&data.li_m_i[i], &data.ic[i]);
-        data.ic[model.parents[i]] += y;
-    }
-    data.m_b = data.ic[0].to_matrix();
-    let floating = model.is_floating();
-    let nv = model.nv();
-    let m = data.m.as_mut_slice(); // column-major: M(r, c) = m[r + c nv]
-    m.fill(0.0);
-    if floating {
-        for c in 0..6 {
-            for r in 0..6 {
-                m[r + c * nv] = data.m_b[(r, c)];
-            }
-        }
-    }
-    for i in 1..nb {
-        let col = model.v_index(i);
-        // F = I^C_i S_i in the frame of body k, from k = i down to the root.
-        let mut f = model.shapes[i].inertia_times_subspace(&model.joints[i], &data.ic[i]);
-        let mut k = i;
-        while k > 0 {
-            let row = model.v_index(k);
-            let mij = model.shapes[k].project(&model.joints[k], &f);
-            m[row + col * nv] = mij;
-            m[col + row * nv] = mij;
-            let p = model.parents[k];
-            if p > 0 || floating {
-                f = model.shapes[k].act_force(&data.li_m_i[k], &f);
-            }
-            k = p;
-        }
-        if floating {
-            let fv = f.to_vec6();
-            for r in 0..6 {
-                m[r + col * nv] = fv[r];
-                m[col + r * nv] = fv[r];
-            }
-        }
-    }
+    poses(model, data, q);
+    composite_inertias(model, data);
+    fill_mass_matrix(model, data);
     Ok(())
 }
 

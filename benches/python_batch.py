@@ -14,12 +14,14 @@ rounds of each round's median, and the ratios Python / Rust; the target is a rat
 most 1.2 (Python within 20 % of Rust).
 Not part of the tests: the numbers depend on the machine and its load.
 
-Usage (from the repository root, with the ``orbhls`` package installed)::
+Usage (from the repository root, with the ``orbhls`` package installed; the example is built
+into ``CARGO_TARGET_DIR`` when that is set)::
 
     python3 benches/python_batch.py [--n 10000] [--repeats 5] [--rounds 5]
 """
 
 import argparse
+import os
 import statistics
 import subprocess
 import time
@@ -80,8 +82,10 @@ def python_times(n, repeats):
 
 def rust_times(n, repeats):
     subprocess.run(["cargo", "build", "--quiet", "--release", "--example", "batch_throughput"], cwd=ROOT, check=True)
+    # cargo builds into CARGO_TARGET_DIR when it is set (relative to the repository root).
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
     text = subprocess.run(
-        [str(ROOT / "target" / "release" / "examples" / "batch_throughput"), str(n), str(repeats)],
+        [str(target / "release" / "examples" / "batch_throughput"), str(n), str(repeats)],
         check=True,
         capture_output=True,
         text=True,

@@ -112,6 +112,32 @@ def test_results_are_fresh_c_contiguous_arrays(fixed, rng):
         assert not np.shares_memory(out, q)
 
 
+def test_successive_calls_of_every_size_and_after_errors(model, rng):
+    # The input copies of a call reuse the memory of the previous one: results stay those of
+    # their own call, whatever came before (larger or smaller batches, per-state poses, errors),
+    # and earlier results are not overwritten by later calls.
+    big_q, big_v, big_a, _ = states(model, rng, 40)
+    g = poses(rng, 40)
+    first = model.rnea_batch(big_q, big_v, big_a, base_pose=g)
+    kept = first.copy()
+    bad = big_v.copy()
+    bad[7, 1] = np.nan
+    with pytest.raises(ValueError, match=r"^v: non-finite value nan at index \(7, 1\)$"):
+        model.rnea_batch(big_q, bad, big_a, base_pose=g)
+    wrong = g.copy()
+    wrong[3, 0, 0] += 0.1
+    with pytest.raises(ValueError, match=r"^base_pose\[3\]: "):
+        model.aba_batch(big_q, big_v, big_a, base_pose=wrong)
+    for n in (3, 40, 1, 17):
+        q, v, a, tau = states(model, rng, n)
+        close(model.rnea_batch(q, v, a), [model.rnea(q[k], v[k], a[k]) for k in range(n)])
+        close(model.aba_batch(q, v, tau, base_pose=g[:n]), [model.aba(q[k], v[k], tau[k], base_pose=g[k]) for k in range(n)])
+        close(model.crba_batch(q), [model.crba(q[k]) for k in range(n)])
+        close(model.frame_jacobian_batch(q, TOOL), [model.frame_jacobian(q[k], TOOL) for k in range(n)])
+    assert np.array_equal(first, kept)
+    close(first, [model.rnea(big_q[k], big_v[k], big_a[k], base_pose=g[k]) for k in range(40)])
+
+
 # --- array-likes ---------------------------------------------------------------------------------
 
 

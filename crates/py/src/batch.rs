@@ -1,14 +1,27 @@
 //! Batched calls of `orbhls.Model`: one algorithm over many states at once.
 //!
 //! Every argument is converted and checked while the GIL is held, as in the single-state
-//! calls (shape, dtype, finite entries, rigid base poses), and copied into one Rust buffer per
-//! argument. The loop over the states then runs with the GIL released on the model's one
-//! workspace, appending each result to one output buffer allocated for the whole batch, which
-//! becomes the returned array without a copy. Nothing in the loop allocates.
+//! calls (shape, dtype, finite entries, rigid base poses), and copied into Rust buffers. The
+//! loop over the states then runs with the GIL released on the model's one workspace,
+//! appending each result to one output buffer allocated for the whole batch, which becomes the
+//! returned array without a copy. Nothing in the loop allocates.
+//!
+//! The input buffers are kept by the calling thread for its next batch (up to [`KEEP_BYTES`]):
+//! memory freshly obtained from the operating system costs a page fault on the first write of
+//! every 4 KiB page, many times the cost of copying the page (about 2 µs a fault on a virtual
+//! machine), which for a batch of fast calls (RNEA, about half a microsecond per state) added
+//! up to a fifth to the call. With the inputs in reused memory the result is the only large
+//! allocation of a call, which the allocator serves from the memory that earlier, freed
+//! results returned. While a state is computed, the processor is asked to fetch the part of
+//! the output that its result goes to ([`prefetch`]).
 //!
 //! Row `k` of every input is state `k`; an algorithm failing at state `k` (an inertia that is
 //! not positive definite, say) raises `OrbhlsError` with the core's message prefixed by
 //! `state k`.
+
+use std::cell::Cell;
+use std::mem::MaybeUninit;
+use std::ops::Range;
 
 use nalgebra::DMatrix;
 use numpy::ndarray::{Array2, Array3};
@@ -23,16 +36,81 @@ use crate::convert::{as_f64_array, py_float, rigid_pose, shape_str};
 use crate::model::PyModel;
 use crate::OrbhlsError;
 
-/// A batch of states: `n` rows of `cols` numbers, row-major.
+/// The copied inputs of one batch: every batched argument's numbers one after the other in
+/// `x`, the per-state base poses in `poses`.
+#[derive(Default)]
+struct Inputs {
+    x: Vec<f64>,
+    poses: Vec<Se3>,
+}
+
+/// The most memory (bytes) a thread keeps in its input buffers between two batches; larger
+/// buffers are freed at the end of their call.
+const KEEP_BYTES: usize = 16 << 20;
+
+thread_local! {
+    /// The input buffers of this thread's last batch, for its next one.
+    static SPARE: Cell<Inputs> = const {
+        Cell::new(Inputs {
+            x: Vec::new(),
+            poses: Vec::new(),
+        })
+    };
+}
+
+/// The input buffers of one call: this thread's spare ones (emptied) or new ones; handed back
+/// as the spare ones when dropped, on every return path, if they are not too large.
+struct Scratch(Inputs);
+
+impl Scratch {
+    fn take() -> Self {
+        // `try_with` fails only while the thread is being torn down: then new buffers.
+        let mut inputs = SPARE.try_with(Cell::take).unwrap_or_default();
+        inputs.x.clear();
+        inputs.poses.clear();
+        Self(inputs)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let bytes =
+            self.0.x.capacity() * size_of::<f64>() + self.0.poses.capacity() * size_of::<Se3>();
+        if bytes <= KEEP_BYTES {
+            let inputs = std::mem::take(&mut self.0);
+            // Fails only during thread teardown, where the buffers are simply freed.
+            let _ = SPARE.try_with(|spare| spare.set(inputs));
+        }
+    }
+}
+
+/// A batch of states: `n` rows of `cols` numbers, row-major, at `at` in [`Inputs::x`].
 struct Rows {
     n: usize,
     cols: usize,
-    data: Vec<f64>,
+    at: usize,
 }
 
 impl Rows {
+    /// The rows in `x` (the buffer they were copied into).
+    fn of<'a>(&self, x: &'a [f64]) -> RowsRef<'a> {
+        RowsRef {
+            cols: self.cols,
+            data: &x[self.at..self.at + self.n * self.cols],
+        }
+    }
+}
+
+/// The numbers of [`Rows`], borrowed from the input buffer.
+#[derive(Clone, Copy)]
+struct RowsRef<'a> {
+    cols: usize,
+    data: &'a [f64],
+}
+
+impl<'a> RowsRef<'a> {
     /// Row `k` (`k < n`).
-    fn row(&self, k: usize) -> &[f64] {
+    fn row(self, k: usize) -> &'a [f64] {
         &self.data[k * self.cols..(k + 1) * self.cols]
     }
 }
@@ -52,8 +130,29 @@ fn batch_shape_error(name: &str, n: Option<usize>, tail: &[usize], got: &[usize]
     ))
 }
 
+/// Whether every entry of `x` is finite: `v * 0` is zero for a finite `v` and NaN for an
+/// infinite or NaN one, and a sum of zeros is zero. Eight independent sums, so that the test
+/// is vectorized (a plain `position` looks at one number at a time, about five times slower).
+fn all_finite(x: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let blocks = x.chunks_exact(8);
+    let rest = blocks.remainder();
+    for b in blocks {
+        for (a, v) in acc.iter_mut().zip(b) {
+            *a += v * 0.0;
+        }
+    }
+    for (a, v) in acc.iter_mut().zip(rest) {
+        *a += v * 0.0;
+    }
+    acc.iter().sum::<f64>() == 0.0
+}
+
 /// The first non-finite entry of `x`, reported with its multi-index in `shape`.
 fn non_finite(name: &str, x: &[f64], shape: &[usize]) -> PyResult<()> {
+    if all_finite(x) {
+        return Ok(());
+    }
     let Some(k) = x.iter().position(|v| !v.is_finite()) else {
         return Ok(());
     };
@@ -71,14 +170,19 @@ fn non_finite(name: &str, x: &[f64], shape: &[usize]) -> PyResult<()> {
     )))
 }
 
-/// The elements of an array in row-major (logical) order, copied while the GIL is held; an
-/// array too large for memory (a broadcast view, say) raises `MemoryError`.
-fn copy_elements(a: &Bound<'_, PyArrayDyn<f64>>, name: &str) -> PyResult<Vec<f64>> {
+/// Appends the elements of an array to `out` in row-major (logical) order, copied while the
+/// GIL is held, and returns where they are; an array too large for memory (a broadcast view,
+/// say) raises `MemoryError`.
+fn append_elements(
+    a: &Bound<'_, PyArrayDyn<f64>>,
+    name: &str,
+    out: &mut Vec<f64>,
+) -> PyResult<Range<usize>> {
     let len = a.len();
-    let mut out = Vec::new();
-    out.try_reserve_exact(len).map_err(|_| {
+    out.try_reserve(len).map_err(|_| {
         PyMemoryError::new_err(format!("{name}: cannot copy an array of {len} numbers"))
     })?;
+    let start = out.len();
     let view = a
         .try_readonly()
         .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
@@ -87,12 +191,18 @@ fn copy_elements(a: &Bound<'_, PyArrayDyn<f64>>, name: &str) -> PyResult<Vec<f64
         Ok(x) if a.is_c_contiguous() => out.extend_from_slice(x),
         _ => out.extend(view.as_array().iter()),
     }
-    Ok(out)
+    Ok(start..out.len())
 }
 
-/// A 2-D argument of shape `(n, cols)`, copied out of Python; `n = None` takes the number of
-/// rows from the argument itself (the first batched argument).
-fn rows_arg(obj: &Bound<'_, PyAny>, name: &str, n: Option<usize>, cols: usize) -> PyResult<Rows> {
+/// A 2-D argument of shape `(n, cols)`, copied out of Python into `x`; `n = None` takes the
+/// number of rows from the argument itself (the first batched argument).
+fn rows_arg(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    n: Option<usize>,
+    cols: usize,
+    x: &mut Vec<f64>,
+) -> PyResult<Rows> {
     let expected = batch_shape(n, &[cols]);
     if obj.is_none() {
         return Err(PyTypeError::new_err(format!(
@@ -105,35 +215,53 @@ fn rows_arg(obj: &Bound<'_, PyAny>, name: &str, n: Option<usize>, cols: usize) -
         [r, c] if *c == cols && (n.is_none() || n == Some(*r)) => *r,
         _ => return Err(batch_shape_error(name, n, &[cols], shape)),
     };
-    let data = copy_elements(&a, name)?;
-    non_finite(name, &data, shape)?;
-    Ok(Rows {
-        n: rows,
-        cols,
-        data,
-    })
+    let at = x.len();
+    let range = append_elements(&a, name, x)?;
+    non_finite(name, &x[range], shape)?;
+    Ok(Rows { n: rows, cols, at })
 }
 
-/// The base poses of a batch: one for every state, or one per state.
+/// The base poses of a batch: one for every state, or one per state (in [`Inputs::poses`]).
 enum BasePoses {
     /// The same pose for every state.
     One(Se3),
     /// Pose `k` for state `k`.
-    PerState(Vec<Se3>),
+    PerState,
 }
 
-impl BasePoses {
+/// The base pose of every state, borrowed from [`BasePoses`] and the input buffer.
+#[derive(Clone, Copy)]
+enum BaseRef<'a> {
+    One(&'a Se3),
+    PerState(&'a [Se3]),
+}
+
+impl<'a> BaseRef<'a> {
+    fn new(base: &'a BasePoses, poses: &'a [Se3]) -> Self {
+        match base {
+            BasePoses::One(g) => BaseRef::One(g),
+            BasePoses::PerState => BaseRef::PerState(poses),
+        }
+    }
+
     /// The pose of state `k` (`k < n`).
-    fn get(&self, k: usize) -> &Se3 {
+    fn get(self, k: usize) -> &'a Se3 {
         match self {
-            BasePoses::One(g) => g,
-            BasePoses::PerState(g) => &g[k],
+            BaseRef::One(g) => g,
+            BaseRef::PerState(g) => &g[k],
         }
     }
 }
 
-/// `base_pose`: `None` (identity), one 4x4 pose for the whole batch, or `(n, 4, 4)` poses.
-fn base_poses_arg(obj: Option<&Bound<'_, PyAny>>, name: &str, n: usize) -> PyResult<BasePoses> {
+/// `base_pose`: `None` (identity), one 4x4 pose for the whole batch, or `(n, 4, 4)` poses
+/// (appended to `inputs.poses`; their numbers pass through `inputs.x`, which is left as it
+/// was).
+fn base_poses_arg(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+    n: usize,
+    inputs: &mut Inputs,
+) -> PyResult<BasePoses> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(BasePoses::One(Se3::identity()));
     };
@@ -146,17 +274,25 @@ fn base_poses_arg(obj: Option<&Bound<'_, PyAny>>, name: &str, n: usize) -> PyRes
             shape_str(&shape)
         )));
     }
-    let m = copy_elements(&a, name)?;
-    non_finite(name, &m, &shape)?;
-    if shape.len() == 2 {
-        return Ok(BasePoses::One(rigid_pose(&m, name)?));
-    }
-    let poses = m
-        .chunks_exact(16)
-        .enumerate()
-        .map(|(k, g)| rigid_pose(g, &format!("{name}[{k}]")))
-        .collect::<PyResult<Vec<Se3>>>()?;
-    Ok(BasePoses::PerState(poses))
+    let x = &mut inputs.x;
+    let at = x.len();
+    let range = append_elements(&a, name, x)?;
+    let m = &x[range];
+    let result = non_finite(name, m, &shape).and_then(|()| {
+        if shape.len() == 2 {
+            return Ok(BasePoses::One(rigid_pose(m, name)?));
+        }
+        inputs
+            .poses
+            .try_reserve_exact(n)
+            .map_err(|_| PyMemoryError::new_err(format!("{name}: cannot copy {n} poses")))?;
+        for (k, g) in m.chunks_exact(16).enumerate() {
+            inputs.poses.push(rigid_pose(g, &format!("{name}[{k}]"))?);
+        }
+        Ok(BasePoses::PerState)
+    });
+    x.truncate(at);
+    result
 }
 
 /// The error of the algorithm at state `k`.
@@ -185,10 +321,36 @@ fn out2(py: Python<'_>, n: usize, c: usize, buf: Vec<f64>) -> PyResult<Bound<'_,
 
 /// Appends a matrix to `out`, row-major.
 fn push_rows(m: &DMatrix<f64>, out: &mut Vec<f64>) {
-    let (rows, cols) = m.shape();
-    let a = m.as_slice(); // column-major: m(r, c) = a[r + c rows]
-    for r in 0..rows {
-        out.extend(a.iter().skip(r).step_by(rows).take(cols));
+    let a = m.as_slice(); // column-major: column c is a[c rows..(c + 1) rows]
+    match m.nrows() {
+        6 => push_six_rows(a, out),
+        0 => {}
+        rows => {
+            for r in 0..rows {
+                out.extend(a.chunks_exact(rows).map(|col| col[r]));
+            }
+        }
+    }
+}
+
+/// [`push_rows`] of a matrix of six rows (a frame Jacobian), column-major in `a`: each column
+/// is spread over the six rows of the output, which the compiler turns into two columns per
+/// step of vector loads and stores (a row at a time gathers numbers six apart, one by one).
+fn push_six_rows(a: &[f64], out: &mut Vec<f64>) {
+    let cols = a.len() / 6;
+    let at = out.len();
+    // Zeros first (within the capacity reserved for the batch), then every one overwritten.
+    out.resize(at + 6 * cols, 0.0);
+    let (r0, rest) = out[at..].split_at_mut(cols);
+    let (r1, rest) = rest.split_at_mut(cols);
+    let (r2, rest) = rest.split_at_mut(cols);
+    let (r3, rest) = rest.split_at_mut(cols);
+    let (r4, r5) = rest.split_at_mut(cols);
+    let rows = r0.iter_mut().zip(r1).zip(r2).zip(r3).zip(r4).zip(r5);
+    for (col, (((((x0, x1), x2), x3), x4), x5)) in a.chunks_exact(6).zip(rows) {
+        if let [c0, c1, c2, c3, c4, c5] = *col {
+            (*x0, *x1, *x2, *x3, *x4, *x5) = (c0, c1, c2, c3, c4, c5);
+        }
     }
 }
 
@@ -198,9 +360,40 @@ fn push_symmetric(m: &DMatrix<f64>, out: &mut Vec<f64>) {
     out.extend_from_slice(m.as_slice());
 }
 
+/// Asks the processor to bring the memory of `slot` (the next state's part of the output, not
+/// written yet) into the cache, so that it arrives while the state is computed. Without it the
+/// result's stores wait for the memory afterwards: storing the 13 x 13 floating-base inertia
+/// (1352 bytes a state) adds about 15 % to the CRBA, and the prefetch takes back about half.
+#[inline]
+fn prefetch(slot: &[MaybeUninit<f64>]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        const LINE: usize = 64;
+        let (start, bytes) = (slot.as_ptr().cast::<i8>(), size_of_val(slot));
+        // One address in every cache line of the slot: every 64th byte, and the last one
+        // (in a line of its own when the slot does not start on a line).
+        let mut offset = 0;
+        while offset < bytes {
+            // SAFETY: `_mm_prefetch` needs SSE, which every x86_64 processor has (the target's
+            // baseline). A prefetch is only a hint to the cache: it neither reads nor writes
+            // memory as far as the program is concerned and cannot fault, whatever the
+            // address; this one is in `slot` anyway (`offset < bytes`).
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(offset)) };
+            offset += LINE;
+        }
+        if let Some(last) = bytes.checked_sub(1) {
+            // SAFETY: as above (`last < bytes`).
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(last)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = slot;
+}
+
 /// Runs `step` on every state with the GIL released, appending `result(data)` (`len` numbers)
-/// to the output after each one. The output is allocated once, for all `n` states, and never
-/// grows.
+/// to the output after each one (whose memory is prefetched before the state is computed).
+/// The output is allocated once, for all `n` states, and never grows.
 fn run_batch(
     model: &PyModel,
     py: Python<'_>,
@@ -220,6 +413,7 @@ fn run_batch(
     model
         .with_data(py, |m, data| {
             for k in 0..n {
+                prefetch(out.spare_capacity_mut().get(..len).unwrap_or_default());
                 step(m, data, k).map_err(|e| (k, e))?;
                 result(data, &mut out);
             }
@@ -239,19 +433,24 @@ pub(crate) fn rnea<'py>(
     base_pose: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let (nq, nv) = (model.model.nq(), model.model.nv());
-    let q = rows_arg(q, "q", None, nq)?;
-    let v = rows_arg(v, "v", Some(q.n), nv)?;
-    let a = rows_arg(a, "a", Some(q.n), nv)?;
-    let base = base_poses_arg(base_pose, "base_pose", q.n)?;
+    let mut s = Scratch::take();
+    let inputs = &mut s.0;
+    let q = rows_arg(q, "q", None, nq, &mut inputs.x)?;
+    let v = rows_arg(v, "v", Some(q.n), nv, &mut inputs.x)?;
+    let a = rows_arg(a, "a", Some(q.n), nv, &mut inputs.x)?;
+    let base = base_poses_arg(base_pose, "base_pose", q.n, inputs)?;
+    let n = q.n;
+    let (x, base) = (&inputs.x[..], BaseRef::new(&base, &inputs.poses));
+    let (q, v, a) = (q.of(x), v.of(x), a.of(x));
     let out = run_batch(
         model,
         py,
-        q.n,
+        n,
         nv,
         |m, data, k| alg::rnea(m, data, base.get(k), q.row(k), v.row(k), a.row(k)),
         |data, out| out.extend_from_slice(data.tau.as_slice()),
     )?;
-    out2(py, q.n, nv, out)
+    out2(py, n, nv, out)
 }
 
 /// `Model.aba_batch`: forward dynamics at every state, shape `(N, nv)`.
@@ -264,19 +463,24 @@ pub(crate) fn aba<'py>(
     base_pose: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let (nq, nv) = (model.model.nq(), model.model.nv());
-    let q = rows_arg(q, "q", None, nq)?;
-    let v = rows_arg(v, "v", Some(q.n), nv)?;
-    let tau = rows_arg(tau, "tau", Some(q.n), nv)?;
-    let base = base_poses_arg(base_pose, "base_pose", q.n)?;
+    let mut s = Scratch::take();
+    let inputs = &mut s.0;
+    let q = rows_arg(q, "q", None, nq, &mut inputs.x)?;
+    let v = rows_arg(v, "v", Some(q.n), nv, &mut inputs.x)?;
+    let tau = rows_arg(tau, "tau", Some(q.n), nv, &mut inputs.x)?;
+    let base = base_poses_arg(base_pose, "base_pose", q.n, inputs)?;
+    let n = q.n;
+    let (x, base) = (&inputs.x[..], BaseRef::new(&base, &inputs.poses));
+    let (q, v, tau) = (q.of(x), v.of(x), tau.of(x));
     let out = run_batch(
         model,
         py,
-        q.n,
+        n,
         nv,
         |m, data, k| alg::aba(m, data, base.get(k), q.row(k), v.row(k), tau.row(k)),
         |data, out| out.extend_from_slice(data.ddq.as_slice()),
     )?;
-    out2(py, q.n, nv, out)
+    out2(py, n, nv, out)
 }
 
 /// `Model.crba_batch`: the joint-space inertia at every state, shape `(N, nv, nv)`.
@@ -286,16 +490,19 @@ pub(crate) fn crba<'py>(
     q: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let (nq, nv) = (model.model.nq(), model.model.nv());
-    let q = rows_arg(q, "q", None, nq)?;
+    let mut s = Scratch::take();
+    let q = rows_arg(q, "q", None, nq, &mut s.0.x)?;
+    let n = q.n;
+    let q = q.of(&s.0.x);
     let out = run_batch(
         model,
         py,
-        q.n,
+        n,
         nv * nv,
         |m, data, k| alg::crba(m, data, q.row(k)),
         |data, out| push_symmetric(&data.m, out),
     )?;
-    out3(py, q.n, nv, nv, out)
+    out3(py, n, nv, nv, out)
 }
 
 /// `Model.frame_jacobian_batch`: the body Jacobian of `frame` at every state, shape
@@ -307,15 +514,18 @@ pub(crate) fn frame_jacobian<'py>(
     frame: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let (nq, nv) = (model.model.nq(), model.model.nv());
-    let q = rows_arg(q, "q", None, nq)?;
+    let mut s = Scratch::take();
+    let q = rows_arg(q, "q", None, nq, &mut s.0.x)?;
     let fid: FrameId = model.frame(frame)?;
+    let n = q.n;
+    let q = q.of(&s.0.x);
     let out = run_batch(
         model,
         py,
-        q.n,
+        n,
         6 * nv,
         |m, data, k| alg::frame_jacobian(m, data, q.row(k), fid),
         |data, out| push_rows(&data.j, out),
     )?;
-    out3(py, q.n, 6, nv, out)
+    out3(py, n, 6, nv, out)
 }

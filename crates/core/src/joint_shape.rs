@@ -10,7 +10,7 @@
 
 use crate::model::JointKind;
 use crate::sincos::sin_cos;
-use crate::spatial::{cross, mul_add, Force, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{cross, mul3, mul_add, Force, Mat3, Motion, Se3, Vec3};
 
 /// How the pose of a body in its parent is formed and applied (derived by the model builder
 /// from the joint and its placement).
@@ -56,20 +56,39 @@ impl JointShape {
             return None;
         };
         let (s, c) = sin_cos(q);
-        Some(Se3::new(axis_rotation(k, c, sign * s), placement.trans))
+        let s = sign * s;
+        let t = placement.trans;
+        Some(match k {
+            0 => Axis::<0>::pose(c, s, t),
+            1 => Axis::<1>::pose(c, s, t),
+            _ => Axis::<2>::pose(c, s, t),
+        })
+    }
+
+    /// `(X, g ∘ X)` with `X = X_T ∘ R_k(±q)`: the pose in the parent and, from the parent's
+    /// root-frame pose `g`, in the root frame (`None` for a general joint).
+    #[inline(always)]
+    pub(crate) fn pose_and_compose(self, placement: &Se3, q: f64, g: &Se3) -> Option<(Se3, Se3)> {
+        let JointShape::AxisRotation { k, sign } = self else {
+            return None;
+        };
+        let (s, c) = sin_cos(q);
+        let s = sign * s;
+        let t = placement.trans;
+        Some(match k {
+            0 => (Axis::<0>::pose(c, s, t), Axis::<0>::compose(g, c, s, &t)),
+            1 => (Axis::<1>::pose(c, s, t), Axis::<1>::compose(g, c, s, &t)),
+            _ => (Axis::<2>::pose(c, s, t), Axis::<2>::compose(g, c, s, &t)),
+        })
     }
 
     /// `Ad_X⁻¹ m` (a twist of the parent expressed in the child).
     #[inline(always)]
     pub(crate) fn act_inv_motion(self, x: &Se3, m: &Motion) -> Motion {
         match self {
-            JointShape::AxisRotation { k, .. } => {
-                let (c, s) = cos_sin(k, &x.rot);
-                Motion::new(
-                    rot_t(k, c, s, &(m.lin - cross(&x.trans, &m.ang))),
-                    rot_t(k, c, s, &m.ang),
-                )
-            }
+            JointShape::AxisRotation { k: 0, .. } => Axis::<0>::act_inv_motion(x, m),
+            JointShape::AxisRotation { k: 1, .. } => Axis::<1>::act_inv_motion(x, m),
+            JointShape::AxisRotation { .. } => Axis::<2>::act_inv_motion(x, m),
             JointShape::General => x.act_inv_motion(m),
         }
     }
@@ -78,11 +97,9 @@ impl JointShape {
     #[inline(always)]
     pub(crate) fn act_force(self, x: &Se3, f: &Force) -> Force {
         match self {
-            JointShape::AxisRotation { k, .. } => {
-                let (c, s) = cos_sin(k, &x.rot);
-                let fl = rot(k, c, s, &f.lin);
-                Force::new(fl, rot(k, c, s, &f.ang) + cross(&x.trans, &fl))
-            }
+            JointShape::AxisRotation { k: 0, .. } => Axis::<0>::act_force(x, f),
+            JointShape::AxisRotation { k: 1, .. } => Axis::<1>::act_force(x, f),
+            JointShape::AxisRotation { .. } => Axis::<2>::act_force(x, f),
             JointShape::General => x.act_force(f),
         }
     }
@@ -102,10 +119,9 @@ impl JointShape {
     #[inline(always)]
     pub(crate) fn velocity_product(self, joint: &JointKind, v: &Motion, qd: f64) -> Motion {
         match self {
-            JointShape::AxisRotation { k, sign } => {
-                let w = sign * qd;
-                Motion::new(cross_axis(k, &v.lin) * w, cross_axis(k, &v.ang) * w)
-            }
+            JointShape::AxisRotation { k: 0, sign } => Axis::<0>::velocity_product(v, sign * qd),
+            JointShape::AxisRotation { k: 1, sign } => Axis::<1>::velocity_product(v, sign * qd),
+            JointShape::AxisRotation { sign, .. } => Axis::<2>::velocity_product(v, sign * qd),
             JointShape::General => joint.velocity_product(v, qd),
         }
     }
@@ -123,90 +139,100 @@ impl JointShape {
     /// the root frame, at its origin).
     #[inline(always)]
     pub(crate) fn act_subspace(self, joint: &JointKind, g: &Se3) -> Motion {
-        match (self, joint) {
-            (JointShape::AxisRotation { k, sign }, _) => {
-                let w = g.rot.column(k) * sign;
-                Motion::new(cross(&g.trans, &w), w)
-            }
-            (JointShape::General, JointKind::Revolute { axis }) => {
-                let w = g.rot * axis;
-                Motion::new(cross(&g.trans, &w), w)
-            }
+        let w = match (self, joint) {
+            (JointShape::AxisRotation { k: 0, sign }, _) => g.rot.column(0) * sign,
+            (JointShape::AxisRotation { k: 1, sign }, _) => g.rot.column(1) * sign,
+            (JointShape::AxisRotation { sign, .. }, _) => g.rot.column(2) * sign,
+            (JointShape::General, JointKind::Revolute { axis }) => g.rot * axis,
             (JointShape::General, JointKind::Prismatic { axis }) => {
-                Motion::new(g.rot * axis, Vec3::zeros())
+                return Motion::new(g.rot * axis, Vec3::zeros());
             }
-        }
+        };
+        Motion::new(cross(&g.trans, &w), w)
     }
+}
 
-    /// `g ∘ X` for a parent pose `g` (the root-frame pose of the child).
+/// The rotation `R_K(θ)` about `e_K`, with the axis and its plane `(I, J) = (K+1, K+2)`
+/// (mod 3, so that `e_I × e_J = e_K`) known at compile time: every index below is a constant.
+/// `R e_I = c e_I + s e_J`, `R e_J = −s e_I + c e_J`, `R e_K = e_K`.
+struct Axis<const K: usize>;
+
+impl<const K: usize> Axis<K> {
+    const I: usize = (K + 1) % 3;
+    const J: usize = (K + 2) % 3;
+
+    /// `(R_K(θ), t)` from `c = cos θ`, `s = sin θ`.
     #[inline(always)]
-    pub(crate) fn compose_onto(self, g: &Se3, x: &Se3) -> Se3 {
-        match self {
-            JointShape::AxisRotation { k, .. } => {
-                let (c, s) = cos_sin(k, &x.rot);
-                let (i, j) = plane(k);
-                let (gi, gj) = (g.rot.column(i), g.rot.column(j));
-                let mut r = g.rot;
-                r.set_column(i, &(gi * c + gj * s));
-                r.set_column(j, &(gj * c - gi * s));
-                Se3::new(r, g.rot * x.trans + g.trans)
-            }
-            JointShape::General => g.compose(x),
+    fn pose(c: f64, s: f64, t: Vec3) -> Se3 {
+        let mut r = Mat3::zeros();
+        r[(K, K)] = 1.0;
+        r[(Self::I, Self::I)] = c;
+        r[(Self::J, Self::J)] = c;
+        r[(Self::J, Self::I)] = s;
+        r[(Self::I, Self::J)] = -s;
+        Se3::new(r, t)
+    }
+
+    /// `(cos θ, sin θ)` read off `R_K(θ)`.
+    #[inline(always)]
+    fn cos_sin(r: &Mat3) -> (f64, f64) {
+        (r[(Self::I, Self::I)], r[(Self::J, Self::I)])
+    }
+
+    /// `R_K x`.
+    #[inline(always)]
+    fn rot(c: f64, s: f64, x: &Vec3) -> Vec3 {
+        let (xi, xj) = (x[Self::I], x[Self::J]);
+        let mut y = *x;
+        y[Self::I] = mul_add(c, xi, -s * xj);
+        y[Self::J] = mul_add(s, xi, c * xj);
+        y
+    }
+
+    /// `x × e_K`.
+    #[inline(always)]
+    fn cross_axis(x: &Vec3) -> Vec3 {
+        let mut y = Vec3::zeros();
+        y[Self::I] = x[Self::J];
+        y[Self::J] = -x[Self::I];
+        y
+    }
+
+    /// `Ad_X⁻¹ m = (R_Kᵀ (v − t × ω), R_Kᵀ ω)`.
+    #[inline(always)]
+    fn act_inv_motion(x: &Se3, m: &Motion) -> Motion {
+        let (c, s) = Self::cos_sin(&x.rot);
+        Motion::new(
+            Self::rot(c, -s, &(m.lin - cross(&x.trans, &m.ang))),
+            Self::rot(c, -s, &m.ang),
+        )
+    }
+
+    /// `Ad_X^{-T} f = (R_K f, R_K n + t × R_K f)`.
+    #[inline(always)]
+    fn act_force(x: &Se3, f: &Force) -> Force {
+        let (c, s) = Self::cos_sin(&x.rot);
+        let fl = Self::rot(c, s, &f.lin);
+        Force::new(fl, Self::rot(c, s, &f.ang) + cross(&x.trans, &fl))
+    }
+
+    /// `V × (0, w e_K)`.
+    #[inline(always)]
+    fn velocity_product(v: &Motion, w: f64) -> Motion {
+        Motion::new(Self::cross_axis(&v.lin) * w, Self::cross_axis(&v.ang) * w)
+    }
+
+    /// `g ∘ (R_K(θ), t)`: columns `I`, `J` of `g.rot` turn by `θ`, column `K` is kept.
+    #[inline(always)]
+    fn compose(g: &Se3, c: f64, s: f64, t: &Vec3) -> Se3 {
+        let mut r = g.rot;
+        for row in 0..3 {
+            let (gi, gj) = (g.rot[(row, Self::I)], g.rot[(row, Self::J)]);
+            r[(row, Self::I)] = mul_add(gi, c, gj * s);
+            r[(row, Self::J)] = mul_add(gj, c, -(gi * s));
         }
+        Se3::new(r, mul3(&g.rot, t) + g.trans)
     }
-}
-
-/// The plane `(i, j)` of a rotation about `e_k`, oriented so that `e_i × e_j = e_k`.
-#[inline]
-fn plane(k: usize) -> (usize, usize) {
-    match k {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    }
-}
-
-/// `x × e_k`.
-#[inline]
-fn cross_axis(k: usize, x: &Vec3) -> Vec3 {
-    match k {
-        0 => Vec3::new(0.0, x.z, -x.y),
-        1 => Vec3::new(-x.z, 0.0, x.x),
-        _ => Vec3::new(x.y, -x.x, 0.0),
-    }
-}
-
-/// `(cos θ, sin θ)` of a rotation about `e_k`, read off its matrix.
-#[inline]
-fn cos_sin(k: usize, r: &Mat3) -> (f64, f64) {
-    let (i, j) = plane(k);
-    (r[(i, i)], r[(j, i)])
-}
-
-/// The rotation about `e_k` with cosine `c` and sine `s`.
-#[inline]
-fn axis_rotation(k: usize, c: f64, s: f64) -> Mat3 {
-    match k {
-        0 => Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
-        1 => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
-        _ => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
-    }
-}
-
-/// `R_k x`.
-#[inline]
-fn rot(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
-    match k {
-        0 => Vec3::new(x.x, mul_add(c, x.y, -s * x.z), mul_add(s, x.y, c * x.z)),
-        1 => Vec3::new(mul_add(c, x.x, s * x.z), x.y, mul_add(c, x.z, -s * x.x)),
-        _ => Vec3::new(mul_add(c, x.x, -s * x.y), mul_add(s, x.x, c * x.y), x.z),
-    }
-}
-
-/// `R_kᵀ x`.
-#[inline]
-fn rot_t(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
-    rot(k, c, -s, x)
 }
 
 #[cfg(test)]
@@ -241,7 +267,9 @@ mod tests {
                 assert!(d.norm() < 1e-15);
                 let d = shape.act_force(&x, &f).to_vec6() - x.act_force(&f).to_vec6();
                 assert!(d.norm() < 1e-15);
-                let (a, b) = (shape.compose_onto(&g, &x), g.compose(&x));
+                let (li, a) = shape.pose_and_compose(&placement(), q, &g).unwrap();
+                let b = g.compose(&x);
+                assert_eq!((li.rot, li.trans), (x.rot, x.trans));
                 assert!((a.rot - b.rot).norm() < 1e-15 && (a.trans - b.trans).norm() < 1e-15);
                 let d = shape.act_subspace(&joint, &g).to_vec6()
                     - g.act_motion(&joint.subspace()).to_vec6();

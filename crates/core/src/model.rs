@@ -221,12 +221,16 @@ impl Model {
     /// `X_T(i) ∘ exp(S_i q)`, without the products that are known to be trivial (a revolute
     /// joint does not translate, a prismatic one does not rotate, most placements are pure
     /// translations).
-    #[inline]
+    #[inline(always)]
     pub fn joint_pose(&self, i: usize, q: f64) -> Se3 {
-        let x = &self.placements[i];
-        if let Some(pose) = self.shapes[i].pose(x, q) {
-            return pose;
+        match self.shapes[i].pose(&self.placements[i], q) {
+            Some(pose) => pose,
+            None => self.general_joint_pose(i, q),
         }
+    }
+    /// [`Model::joint_pose`] by the dense formulas.
+    fn general_joint_pose(&self, i: usize, q: f64) -> Se3 {
+        let x = &self.placements[i];
         let pure_translation = x.rot == Mat3::identity();
         match &self.joints[i] {
             JointKind::Revolute { axis } => {

@@ -585,13 +585,19 @@ impl Inertia {
     pub fn transformed(&self, g: &Se3) -> Inertia {
         // Rotated: I_o' = R I_o Rᵀ, h' = R h (upper triangle computed and mirrored, so that
         // I_o' is exactly symmetric and M = Mᵀ holds exactly, not only to rounding).
+        // Column b of I_o Rᵀ is I_o r_b, with r_b the row b of R; then (R I_o Rᵀ)_ab = r_a · I_o r_b.
         let r = &g.rot;
-        let ir_t = self.i_o * r.transpose();
+        let rows = [
+            Vec3::new(r.m11, r.m12, r.m13),
+            Vec3::new(r.m21, r.m22, r.m23),
+            Vec3::new(r.m31, r.m32, r.m33),
+        ];
+        let ir = rows.map(|rb| mul3(&self.i_o, &rb));
+        let dot = |a: &Vec3, b: &Vec3| mul_add(a.x, b.x, dot2(a.y, b.y, a.z, b.z));
         let mut rir = Mat3::zeros();
         for a in 0..3 {
             for b in a..3 {
-                let x =
-                    r[(a, 0)] * ir_t[(0, b)] + r[(a, 1)] * ir_t[(1, b)] + r[(a, 2)] * ir_t[(2, b)];
+                let x = dot(&rows[a], &ir[b]);
                 rir[(a, b)] = x;
                 rir[(b, a)] = x;
             }

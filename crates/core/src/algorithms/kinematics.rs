@@ -68,9 +68,18 @@ pub(crate) fn base_motion(model: &Model, v: &[f64]) -> Motion {
 pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     data.o_m_i[0] = Se3::identity();
     for i in 1..model.nbodies() {
-        let li = model.joint_pose(i, q[i - 1]);
+        // Parents come before their children: `g` is final when body `i` is reached.
+        let (done, rest) = data.o_m_i.split_at_mut(i);
+        let g = &done[model.parents[i]];
+        let (li, oi) = match model.shapes[i].pose_and_compose(&model.placements[i], q[i - 1], g) {
+            Some(poses) => poses,
+            None => {
+                let li = model.joint_pose(i, q[i - 1]);
+                (li, g.compose(&li))
+            }
+        };
         data.li_m_i[i] = li;
-        data.o_m_i[i] = model.shapes[i].compose_onto(&data.o_m_i[model.parents[i]], &li);
+        rest[0] = oi;
     }
 }
 

@@ -12,6 +12,7 @@
 //! gives the orbital robot's `q̈*` and `V̇_b*`.
 
 mod generalized_jacobian;
+mod locked_inertia_solve;
 mod locked_velocity;
 mod mechanical_connection;
 mod model_accelerations;
@@ -29,7 +30,7 @@ pub use reduced_inertia::reduced_inertia;
 pub use residuals::{euler_poincare_residual, shape_residual};
 pub use shape_bias::shape_bias;
 
-use nalgebra::{Cholesky, DMatrix, DVector, U6};
+use nalgebra::{DMatrix, DVector};
 
 use crate::algorithms::crba::{composite_inertias, fill_mass_matrix};
 use crate::algorithms::jacobian::jacobian_from_poses;
@@ -37,6 +38,7 @@ use crate::algorithms::kinematics::poses;
 use crate::algorithms::momentum::locked_inertia_derivative_after_composites;
 use crate::data::Data;
 use crate::error::{check_len, Error, Result};
+use crate::lp::locked_inertia_solve::LockedInertiaSolve;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Mat6, Motion};
 
@@ -45,8 +47,8 @@ use crate::spatial::{Force, Mat6, Motion};
 pub struct LpData {
     /// Locked inertia `M_b` (6x6, at `{B}`).
     pub m_b: Mat6,
-    /// Cholesky factor of `M_b`.
-    pub(crate) m_b_chol: Cholesky<f64, U6>,
+    /// `M_b` factored for solves.
+    pub(crate) m_b_solve: LockedInertiaSolve,
     /// `Ṁ_b(q, q̇)`, filled by [`decouple`] when asked for.
     pub dm_b: Mat6,
     /// Coupling inertia `M_bq` (6 x n).
@@ -98,7 +100,7 @@ impl LpData {
         let n = model.nq();
         Ok(Self {
             m_b: Mat6::identity(),
-            m_b_chol: Cholesky::new(Mat6::identity()).expect("identity is positive definite"),
+            m_b_solve: LockedInertiaSolve::default(),
             dm_b: Mat6::zeros(),
             m_bq: DMatrix::zeros(6, n),
             a_l: DMatrix::zeros(6, n),
@@ -125,7 +127,7 @@ impl LpData {
     /// `M_b⁻¹ x` for a 6-vector.
     #[inline]
     pub fn solve_m_b(&self, x: &crate::spatial::Vec6) -> crate::spatial::Vec6 {
-        self.m_b_chol.solve(x)
+        self.m_b_solve.solve(x)
     }
 }
 

@@ -10,7 +10,9 @@
 
 use crate::model::JointKind;
 use crate::sincos::sin_cos;
-use crate::spatial::{cross, mul3, mul_add, Force, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{
+    cross, mul3, mul_add, shift_inertia_blocks, Force, Mat3, Mat6, Motion, Se3, Vec3,
+};
 
 /// How the pose of a body in its parent is formed and applied (derived by the model builder
 /// from the joint and its placement).
@@ -126,6 +128,23 @@ impl JointShape {
         }
     }
 
+    /// `Ad_X^{-T} I Ad_X⁻¹`: a 6x6 (articulated) inertia of the child expressed in the parent.
+    #[inline(always)]
+    pub(crate) fn act_inertia_matrix(self, x: &Se3, i: &Mat6) -> Mat6 {
+        let (a, b, c) = (
+            i.fixed_view::<3, 3>(0, 0).into_owned(),
+            i.fixed_view::<3, 3>(0, 3).into_owned(),
+            i.fixed_view::<3, 3>(3, 3).into_owned(),
+        );
+        let (a, b, c) = match self {
+            JointShape::AxisRotation { k: 0, .. } => Axis::<0>::rotate_blocks(x, &a, &b, &c),
+            JointShape::AxisRotation { k: 1, .. } => Axis::<1>::rotate_blocks(x, &a, &b, &c),
+            JointShape::AxisRotation { .. } => Axis::<2>::rotate_blocks(x, &a, &b, &c),
+            JointShape::General => return x.act_inertia_matrix(i),
+        };
+        shift_inertia_blocks(&x.trans, &a, &b, &c)
+    }
+
     /// `Sᵀ F`, the wrench's component along the joint.
     #[inline(always)]
     pub(crate) fn project(self, joint: &JointKind, f: &Force) -> f64 {
@@ -216,6 +235,36 @@ impl<const K: usize> Axis<K> {
         Force::new(fl, Self::rot(c, s, &f.ang) + cross(&x.trans, &fl))
     }
 
+    /// `R_K M R_Kᵀ`: rows `I`, `J` of `M` turn, then its columns `I`, `J`.
+    #[inline(always)]
+    fn rotate_block(c: f64, s: f64, m: &Mat3) -> Mat3 {
+        let (i, j) = (Self::I, Self::J);
+        let mut y = *m;
+        for col in 0..3 {
+            let (a, b) = (m[(i, col)], m[(j, col)]);
+            y[(i, col)] = mul_add(c, a, -s * b);
+            y[(j, col)] = mul_add(s, a, c * b);
+        }
+        let mut z = y;
+        for row in 0..3 {
+            let (a, b) = (y[(row, i)], y[(row, j)]);
+            z[(row, i)] = mul_add(c, a, -s * b);
+            z[(row, j)] = mul_add(s, a, c * b);
+        }
+        z
+    }
+
+    /// The three blocks of a 6x6 inertia rotated by `R_K` (the rotation of `x`).
+    #[inline(always)]
+    fn rotate_blocks(x: &Se3, a: &Mat3, b: &Mat3, c: &Mat3) -> (Mat3, Mat3, Mat3) {
+        let (cs, sn) = Self::cos_sin(&x.rot);
+        (
+            Self::rotate_block(cs, sn, a),
+            Self::rotate_block(cs, sn, b),
+            Self::rotate_block(cs, sn, c),
+        )
+    }
+
     /// `V × (0, w e_K)`.
     #[inline(always)]
     fn velocity_product(v: &Motion, w: f64) -> Motion {
@@ -281,6 +330,10 @@ mod tests {
                     - joint.velocity_product(&m, qd).to_vec6();
                 assert!(d.norm() < 1e-15);
                 assert!((shape.project(&joint, &f) - joint.project(&f)).abs() < 1e-15);
+                let mut i6 = Mat6::from_fn(|r, c| ((r * 7 + c * 3) as f64).sin());
+                i6 = i6 * i6.transpose() + Mat6::identity();
+                let d = shape.act_inertia_matrix(&x, &i6) - x.act_inertia_matrix(&i6);
+                assert!(d.norm() < 1e-14 * i6.norm(), "{d}");
             }
         }
     }

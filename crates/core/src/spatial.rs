@@ -417,18 +417,28 @@ impl Se3 {
         let a = r * i.fixed_view::<3, 3>(0, 0) * rt;
         let b = r * i.fixed_view::<3, 3>(0, 3) * rt;
         let c = r * i.fixed_view::<3, 3>(3, 3) * rt;
-        let ph = hat3(&self.trans);
-        let ap = a * ph;
-        let b2 = b - ap;
-        let pb = ph * b;
-        let c2 = c + pb + pb.transpose() - ph * ap;
-        let mut out = Mat6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
-        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
-        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
-        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c2);
-        out
+        shift_inertia_blocks(&self.trans, &a, &b, &c)
     }
+}
+
+/// The 6x6 inertia `[[A, B], [Bᵀ, C]]`, already rotated into the parent's axes, moved to the
+/// parent's origin (the child's origin at `p`): `[[A, B − A p̂], [·, C + p̂ B − Bᵀ p̂ − p̂ A p̂]]`.
+#[inline]
+pub(crate) fn shift_inertia_blocks(p: &Vec3, a: &Mat3, b: &Mat3, c: &Mat3) -> Mat6 {
+    let ph = hat3(p);
+    let ap = a * ph;
+    let b2 = b - ap;
+    let pb = ph * b;
+    let c2 = c + pb + pb.transpose() - ph * ap;
+    let mut out = Mat6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c2);
+    out
+}
+
+impl Se3 {
     /// Re-orthonormalizes the rotation (polar projection by a few Newton steps), used by
     /// integrators to stop rounding from accumulating over long runs.
     pub fn normalized(&self) -> Se3 {

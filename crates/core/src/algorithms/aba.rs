@@ -53,7 +53,7 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         let pa = data.pa[i] + ia * data.c[i].to_vec6() + u * (uu / d);
         // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
         let p = model.parents[i];
-        data.ia[p] += data.li_m_i[i].act_inertia_matrix(&ia);
+        data.ia[p] += model.shapes[i].act_inertia_matrix(&data.li_m_i[i], &ia);
         let x = &data.li_m_i[i];
         data.pa[p] += model.shapes[i]
             .act_force(x, &Force::from_vec6(&pa))

@@ -72,6 +72,27 @@ pub fn hat3(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `M p̂`, column by column: `p̂ e_0 = (0, p_z, −p_y)` and its cyclic shifts.
+#[inline]
+fn mul_hat(m: &Mat3, p: &Vec3) -> Mat3 {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    Mat3::from_columns(&[
+        c1 * p.z - c2 * p.y,
+        c2 * p.x - c0 * p.z,
+        c0 * p.y - c1 * p.x,
+    ])
+}
+
+/// `p̂ M`: `p ×` every column of `M`.
+#[inline]
+fn hat_mul(p: &Vec3, m: &Mat3) -> Mat3 {
+    Mat3::from_columns(&[
+        cross(p, &m.column(0).into_owned()),
+        cross(p, &m.column(1).into_owned()),
+        cross(p, &m.column(2).into_owned()),
+    ])
+}
+
 /// Inverse of [`hat3`]: the vector of a skew-symmetric matrix (its skew part if it is not one).
 #[inline]
 pub fn vee3(m: &Mat3) -> Vec3 {
@@ -425,11 +446,10 @@ impl Se3 {
 /// parent's origin (the child's origin at `p`): `[[A, B − A p̂], [·, C + p̂ B − Bᵀ p̂ − p̂ A p̂]]`.
 #[inline]
 pub(crate) fn shift_inertia_blocks(p: &Vec3, a: &Mat3, b: &Mat3, c: &Mat3) -> Mat6 {
-    let ph = hat3(p);
-    let ap = a * ph;
+    let ap = mul_hat(a, p);
     let b2 = b - ap;
-    let pb = ph * b;
-    let c2 = c + pb + pb.transpose() - ph * ap;
+    let pb = hat_mul(p, b);
+    let c2 = c + pb + pb.transpose() - hat_mul(p, &ap);
     let mut out = Mat6::zeros();
     out.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
     out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);

@@ -72,6 +72,27 @@ pub fn hat3(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `M p̂`, column by column: `p̂ e_0 = (0, p_z, −p_y)` and its cyclic shifts.
+#[inline]
+fn mul_hat(m: &Mat3, p: &Vec3) -> Mat3 {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    Mat3::from_columns(&[
+        c1 * p.z - c2 * p.y,
+        c2 * p.x - c0 * p.z,
+        c0 * p.y - c1 * p.x,
+    ])
+}
+
+/// `p̂ M`: `p ×` every column of `M`.
+#[inline]
+fn hat_mul(p: &Vec3, m: &Mat3) -> Mat3 {
+    Mat3::from_columns(&[
+        cross(p, &m.column(0).into_owned()),
+        cross(p, &m.column(1).into_owned()),
+        cross(p, &m.column(2).into_owned()),
+    ])
+}
+
 /// Inverse of [`hat3`]: the vector of a skew-symmetric matrix (its skew part if it is not one).
 #[inline]
 pub fn vee3(m: &Mat3) -> Vec3 {
@@ -417,18 +438,27 @@ impl Se3 {
         let a = r * i.fixed_view::<3, 3>(0, 0) * rt;
         let b = r * i.fixed_view::<3, 3>(0, 3) * rt;
         let c = r * i.fixed_view::<3, 3>(3, 3) * rt;
-        let ph = hat3(&self.trans);
-        let ap = a * ph;
-        let b2 = b - ap;
-        let pb = ph * b;
-        let c2 = c + pb + pb.transpose() - ph * ap;
-        let mut out = Mat6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
-        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
-        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
-        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c2);
-        out
+        shift_inertia_blocks(&self.trans, &a, &b, &c)
     }
+}
+
+/// The 6x6 inertia `[[A, B], [Bᵀ, C]]`, already rotated into the parent's axes, moved to the
+/// parent's origin (the child's origin at `p`): `[[A, B − A p̂], [·, C + p̂ B − Bᵀ p̂ − p̂ A p̂]]`.
+#[inline]
+pub(crate) fn shift_inertia_blocks(p: &Vec3, a: &Mat3, b: &Mat3, c: &Mat3) -> Mat6 {
+    let ap = mul_hat(a, p);
+    let b2 = b - ap;
+    let pb = hat_mul(p, b);
+    let c2 = c + pb + pb.transpose() - hat_mul(p, &ap);
+    let mut out = Mat6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b2);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&b2.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c2);
+    out
+}
+
+impl Se3 {
     /// Re-orthonormalizes the rotation (polar projection by a few Newton steps), used by
     /// integrators to stop rounding from accumulating over long runs.
     pub fn normalized(&self) -> Se3 {
@@ -585,13 +615,19 @@ impl Inertia {
     pub fn transformed(&self, g: &Se3) -> Inertia {
         // Rotated: I_o' = R I_o Rᵀ, h' = R h (upper triangle computed and mirrored, so that
         // I_o' is exactly symmetric and M = Mᵀ holds exactly, not only to rounding).
+        // Column b of I_o Rᵀ is I_o r_b, with r_b the row b of R; then (R I_o Rᵀ)_ab = r_a · I_o r_b.
         let r = &g.rot;
-        let ir_t = self.i_o * r.transpose();
+        let rows = [
+            Vec3::new(r.m11, r.m12, r.m13),
+            Vec3::new(r.m21, r.m22, r.m23),
+            Vec3::new(r.m31, r.m32, r.m33),
+        ];
+        let ir = rows.map(|rb| mul3(&self.i_o, &rb));
+        let dot = |a: &Vec3, b: &Vec3| mul_add(a.x, b.x, dot2(a.y, b.y, a.z, b.z));
         let mut rir = Mat3::zeros();
         for a in 0..3 {
             for b in a..3 {
-                let x =
-                    r[(a, 0)] * ir_t[(0, b)] + r[(a, 1)] * ir_t[(1, b)] + r[(a, 2)] * ir_t[(2, b)];
+                let x = dot(&rows[a], &ir[b]);
                 rir[(a, b)] = x;
                 rir[(b, a)] = x;
             }

@@ -106,25 +106,37 @@ impl JointShape {
         }
     }
 
-    /// `S q̇`, the joint's contribution to the body twist.
+    /// `m + S q̇`: for an axis rotation one addition, not six (five of them of zeros).
     #[inline(always)]
-    pub(crate) fn motion(self, joint: &JointKind, qd: f64) -> Motion {
+    pub(crate) fn add_motion(self, joint: &JointKind, m: Motion, qd: f64) -> Motion {
         match self {
-            JointShape::AxisRotation { k, sign } => {
-                Motion::new(Vec3::zeros(), Vec3::ith(k, sign * qd))
-            }
-            JointShape::General => joint.motion(qd),
+            JointShape::AxisRotation { k: 0, sign } => Axis::<0>::add_motion(m, sign * qd),
+            JointShape::AxisRotation { k: 1, sign } => Axis::<1>::add_motion(m, sign * qd),
+            JointShape::AxisRotation { sign, .. } => Axis::<2>::add_motion(m, sign * qd),
+            JointShape::General => m + joint.motion(qd),
         }
     }
 
-    /// `V × S q̇`, the velocity-product acceleration.
+    /// `m + V × S q̇`: for an axis rotation only the four non-zero entries are added.
     #[inline(always)]
-    pub(crate) fn velocity_product(self, joint: &JointKind, v: &Motion, qd: f64) -> Motion {
+    pub(crate) fn add_velocity_product(
+        self,
+        joint: &JointKind,
+        m: Motion,
+        v: &Motion,
+        qd: f64,
+    ) -> Motion {
         match self {
-            JointShape::AxisRotation { k: 0, sign } => Axis::<0>::velocity_product(v, sign * qd),
-            JointShape::AxisRotation { k: 1, sign } => Axis::<1>::velocity_product(v, sign * qd),
-            JointShape::AxisRotation { sign, .. } => Axis::<2>::velocity_product(v, sign * qd),
-            JointShape::General => joint.velocity_product(v, qd),
+            JointShape::AxisRotation { k: 0, sign } => {
+                Axis::<0>::add_velocity_product(m, v, sign * qd)
+            }
+            JointShape::AxisRotation { k: 1, sign } => {
+                Axis::<1>::add_velocity_product(m, v, sign * qd)
+            }
+            JointShape::AxisRotation { sign, .. } => {
+                Axis::<2>::add_velocity_product(m, v, sign * qd)
+            }
+            JointShape::General => m + joint.velocity_product(v, qd),
         }
     }
 
@@ -208,15 +220,6 @@ impl<const K: usize> Axis<K> {
         y
     }
 
-    /// `x × e_K`.
-    #[inline(always)]
-    fn cross_axis(x: &Vec3) -> Vec3 {
-        let mut y = Vec3::zeros();
-        y[Self::I] = x[Self::J];
-        y[Self::J] = -x[Self::I];
-        y
-    }
-
     /// `Ad_X⁻¹ m = (R_Kᵀ (v − t × ω), R_Kᵀ ω)`.
     #[inline(always)]
     fn act_inv_motion(x: &Se3, m: &Motion) -> Motion {
@@ -265,10 +268,22 @@ impl<const K: usize> Axis<K> {
         )
     }
 
-    /// `V × (0, w e_K)`.
+    /// `m + (0, w e_K)` (a constant index: the twist can stay in registers).
     #[inline(always)]
-    fn velocity_product(v: &Motion, w: f64) -> Motion {
-        Motion::new(Self::cross_axis(&v.lin) * w, Self::cross_axis(&v.ang) * w)
+    fn add_motion(mut m: Motion, w: f64) -> Motion {
+        m.ang[K] += w;
+        m
+    }
+
+    /// `m + V × (0, w e_K)`: `x × e_K` has `(x_J, −x_I)` in the plane and nothing along `e_K`.
+    #[inline(always)]
+    fn add_velocity_product(mut m: Motion, v: &Motion, w: f64) -> Motion {
+        let (i, j) = (Self::I, Self::J);
+        m.lin[i] = mul_add(v.lin[j], w, m.lin[i]);
+        m.lin[j] = mul_add(-v.lin[i], w, m.lin[j]);
+        m.ang[i] = mul_add(v.ang[j], w, m.ang[i]);
+        m.ang[j] = mul_add(-v.ang[i], w, m.ang[j]);
+        m
     }
 
     /// `g ∘ (R_K(θ), t)`: columns `I`, `J` of `g.rot` turn by `θ`, column `K` is kept.
@@ -324,10 +339,12 @@ mod tests {
                     - g.act_motion(&joint.subspace()).to_vec6();
                 assert!(d.norm() < 1e-15);
                 let qd = -1.7;
-                let d = shape.motion(&joint, qd).to_vec6() - joint.motion(qd).to_vec6();
+                let u = Motion::new(Vec3::new(0.2, 0.1, -0.3), Vec3::new(-0.5, 0.4, 0.6));
+                let d =
+                    shape.add_motion(&joint, u, qd).to_vec6() - (u + joint.motion(qd)).to_vec6();
                 assert!(d.norm() < 1e-15);
-                let d = shape.velocity_product(&joint, &m, qd).to_vec6()
-                    - joint.velocity_product(&m, qd).to_vec6();
+                let d = shape.add_velocity_product(&joint, u, &m, qd).to_vec6()
+                    - (u + joint.velocity_product(&m, qd)).to_vec6();
                 assert!(d.norm() < 1e-15);
                 assert!((shape.project(&joint, &f) - joint.project(&f)).abs() < 1e-15);
                 let mut i6 = Mat6::from_fn(|r, c| ((r * 7 + c * 3) as f64).sin());

@@ -96,8 +96,9 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.v[0] = base_motion(model, v);
     for i in 1..model.nbodies() {
-        let vp = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.v[model.parents[i]]);
-        data.v[i] = vp + model.joints[i].motion(v[model.v_index(i)]);
+        let shape = model.shapes[i];
+        let vp = shape.act_inv_motion(&data.li_m_i[i], &data.v[model.parents[i]]);
+        data.v[i] = shape.add_motion(&model.joints[i], vp, v[model.v_index(i)]);
     }
 }
 

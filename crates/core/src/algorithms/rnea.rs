@@ -103,10 +103,9 @@ fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offs
         let (p, k) = (model.parents[i], model.v_index(i));
         let (shape, joint, x) = (model.shapes[i], &model.joints[i], &data.li_m_i[i]);
         let qdd = a.map_or(0.0, |a| a[k]);
-        let vi = shape.act_inv_motion(x, &data.v[p]) + shape.motion(joint, v[k]);
-        let ai = shape.act_inv_motion(x, &data.a[p])
-            + shape.motion(joint, qdd)
-            + shape.velocity_product(joint, &vi, v[k]);
+        let vi = shape.add_motion(joint, shape.act_inv_motion(x, &data.v[p]), v[k]);
+        let ai = shape.add_motion(joint, shape.act_inv_motion(x, &data.a[p]), qdd);
+        let ai = shape.add_velocity_product(joint, ai, &vi, v[k]);
         data.f[i] = body_wrench(&model.inertias[i], &vi, &ai);
         data.v[i] = vi;
         data.a[i] = ai;

@@ -423,6 +423,44 @@ fn run_batch(
     Ok(out)
 }
 
+/// A dynamics algorithm of signature `(model, data, base, q, v, x)` writing `nv` numbers.
+type Dynamics = fn(&Model, &mut Data, &Se3, &[f64], &[f64], &[f64]) -> orbhls_core::Result<()>;
+
+/// `Model.rnea_batch` and `Model.aba_batch`: `algorithm` at every state from `q` (N, nq), `v`
+/// and `x` (N, nv) (`x` named `x_name`: the acceleration or the force), and the base poses;
+/// `result` picks its `nv` numbers out of the workspace. Shape `(N, nv)`.
+#[allow(clippy::too_many_arguments)]
+fn dynamics_batch<'py>(
+    model: &PyModel,
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    v: &Bound<'py, PyAny>,
+    (x, x_name): (&Bound<'py, PyAny>, &str),
+    base_pose: Option<&Bound<'py, PyAny>>,
+    algorithm: Dynamics,
+    result: fn(&Data) -> &[f64],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (nq, nv) = (model.model.nq(), model.model.nv());
+    let mut s = Scratch::take();
+    let inputs = &mut s.0;
+    let q = rows_arg(q, "q", None, nq, &mut inputs.x)?;
+    let v = rows_arg(v, "v", Some(q.n), nv, &mut inputs.x)?;
+    let x = rows_arg(x, x_name, Some(q.n), nv, &mut inputs.x)?;
+    let base = base_poses_arg(base_pose, "base_pose", q.n, inputs)?;
+    let n = q.n;
+    let (buf, base) = (&inputs.x[..], BaseRef::new(&base, &inputs.poses));
+    let (q, v, x) = (q.of(buf), v.of(buf), x.of(buf));
+    let out = run_batch(
+        model,
+        py,
+        n,
+        nv,
+        |m, data, k| algorithm(m, data, base.get(k), q.row(k), v.row(k), x.row(k)),
+        |data, out| out.extend_from_slice(result(data)),
+    )?;
+    out2(py, n, nv, out)
+}
+
 /// `Model.rnea_batch`: inverse dynamics at every state, shape `(N, nv)`.
 pub(crate) fn rnea<'py>(
     model: &PyModel,
@@ -432,25 +470,8 @@ pub(crate) fn rnea<'py>(
     a: &Bound<'py, PyAny>,
     base_pose: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let (nq, nv) = (model.model.nq(), model.model.nv());
-    let mut s = Scratch::take();
-    let inputs = &mut s.0;
-    let q = rows_arg(q, "q", None, nq, &mut inputs.x)?;
-    let v = rows_arg(v, "v", Some(q.n), nv, &mut inputs.x)?;
-    let a = rows_arg(a, "a", Some(q.n), nv, &mut inputs.x)?;
-    let base = base_poses_arg(base_pose, "base_pose", q.n, inputs)?;
-    let n = q.n;
-    let (x, base) = (&inputs.x[..], BaseRef::new(&base, &inputs.poses));
-    let (q, v, a) = (q.of(x), v.of(x), a.of(x));
-    let out = run_batch(
-        model,
-        py,
-        n,
-        nv,
-        |m, data, k| alg::rnea(m, data, base.get(k), q.row(k), v.row(k), a.row(k)),
-        |data, out| out.extend_from_slice(data.tau.as_slice()),
-    )?;
-    out2(py, n, nv, out)
+    let tau: fn(&Data) -> &[f64] = |d| d.tau.as_slice();
+    dynamics_batch(model, py, q, v, (a, "a"), base_pose, alg::rnea, tau)
 }
 
 /// `Model.aba_batch`: forward dynamics at every state, shape `(N, nv)`.
@@ -462,25 +483,8 @@ pub(crate) fn aba<'py>(
     tau: &Bound<'py, PyAny>,
     base_pose: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let (nq, nv) = (model.model.nq(), model.model.nv());
-    let mut s = Scratch::take();
-    let inputs = &mut s.0;
-    let q = rows_arg(q, "q", None, nq, &mut inputs.x)?;
-    let v = rows_arg(v, "v", Some(q.n), nv, &mut inputs.x)?;
-    let tau = rows_arg(tau, "tau", Some(q.n), nv, &mut inputs.x)?;
-    let base = base_poses_arg(base_pose, "base_pose", q.n, inputs)?;
-    let n = q.n;
-    let (x, base) = (&inputs.x[..], BaseRef::new(&base, &inputs.poses));
-    let (q, v, tau) = (q.of(x), v.of(x), tau.of(x));
-    let out = run_batch(
-        model,
-        py,
-        n,
-        nv,
-        |m, data, k| alg::aba(m, data, base.get(k), q.row(k), v.row(k), tau.row(k)),
-        |data, out| out.extend_from_slice(data.ddq.as_slice()),
-    )?;
-    out2(py, n, nv, out)
+    let ddq: fn(&Data) -> &[f64] = |d| d.ddq.as_slice();
+    dynamics_batch(model, py, q, v, (tau, "tau"), base_pose, alg::aba, ddq)
 }
 
 /// `Model.crba_batch`: the joint-space inertia at every state, shape `(N, nv, nv)`.

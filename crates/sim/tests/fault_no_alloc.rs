@@ -5,44 +5,19 @@
 //! injected period latches a fault.
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+// The counting allocator of the workspace's own allocation tests.
+#[path = "../../../tests/counting_alloc/mod.rs"]
+mod counting_alloc;
 
 use common::scenario_path;
+use counting_alloc::{allocations, Counting};
 use orbhls_core::hls::Method;
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario;
 use orbhls_sim::scenario::config::{FaultInjection, FaultKind};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|c| c.get());
-    f();
-    ALLOCATIONS.with(|c| c.get()) - before
-}
 
 #[test]
 fn periods_with_fault_injections_do_not_allocate() {

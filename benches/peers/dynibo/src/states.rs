@@ -1,5 +1,5 @@
 //! The states shared by every harness of the peer comparison: SplitMix64 from the seed of
-//! benches/peers.rs and pinocchio_bench.cpp, drawn in the same order.
+//! pinocchio_bench.cpp, drawn in the same order. benches/peers.rs includes this file.
 
 /// Number of states cycled through by every timing loop.
 pub const STATES: usize = 64;

@@ -1,5 +1,6 @@
 //! The timing loop shared by every harness of the peer comparison: one warm-up batch, then
 //! the median over 31 batches of the mean time per call, cycling through the states.
+//! benches/peers.rs includes this file.
 
 use std::time::Instant;
 

@@ -21,36 +21,11 @@ use orbhls::{Data, Inertia, JointKind, JointLimits, Model, ModelBuilder, Root, S
 /// Joint counts of the study.
 const SIZES: [usize; 4] = [7, 14, 28, 56];
 
-/// The calling thread's CPU time.
-#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
-fn thread_cpu_time() -> Option<Duration> {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut t = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid, writable `struct timespec` of the 64-bit Linux ABI.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    let (secs, nanos) = (
-        u64::try_from(t.tv_sec).ok()?,
-        u32::try_from(t.tv_nsec).ok()?,
-    );
-    (rc == 0).then_some(Duration::new(secs, nanos))
-}
+// The thread's CPU clock, shared with examples/batch_throughput.rs.
+#[path = "common/thread_cpu_time.rs"]
+mod thread_cpu_time;
 
-/// The calling thread's CPU time: not available on this platform.
-#[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
-fn thread_cpu_time() -> Option<Duration> {
-    None
-}
+use thread_cpu_time::thread_cpu_time;
 
 /// Times `f` by the thread's CPU time (wall-clock time where that is not available).
 fn cpu_iter<T>(b: &mut Bencher<'_>, mut f: impl FnMut() -> T) {

@@ -52,32 +52,11 @@ fn states(model: &Model, n: usize) -> States {
     s
 }
 
-/// The calling thread's CPU time (s).
-#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
-fn thread_cpu_time() -> Option<f64> {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut t = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid, writable `struct timespec` of the 64-bit Linux ABI.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    (rc == 0).then_some(t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
-}
+// The thread's CPU clock, shared with benches/scaling.rs.
+#[path = "../benches/common/thread_cpu_time.rs"]
+mod thread_cpu_time;
 
-/// The calling thread's CPU time (s): not available on this platform.
-#[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
-fn thread_cpu_time() -> Option<f64> {
-    None
-}
+use thread_cpu_time::thread_cpu_time;
 
 /// Medians over `repeats` of the wall-clock and CPU time per state of `step` looped over `n`
 /// states (ns).
@@ -91,7 +70,7 @@ fn time_ns(n: usize, repeats: usize, mut step: impl FnMut(usize)) -> (f64, f64) 
             }
             let w = start.elapsed().as_secs_f64();
             let c = match (cpu_start, thread_cpu_time()) {
-                (Some(a), Some(b)) => b - a,
+                (Some(a), Some(b)) => b.saturating_sub(a).as_secs_f64(),
                 _ => w,
             };
             (per_state(w), per_state(c))

@@ -14,7 +14,6 @@ use orbhls::hls::{
     VehicleMeasurement, M1, M2, M3,
 };
 use orbhls::safety::{SafetyConfig, Supervisor};
-use orbhls::sim::p1_vehicle::P1Vehicle;
 use orbhls::sim::run::{RunOptions, Runner};
 use orbhls::sim::scenario;
 use orbhls::{model_from_urdf_str, Force, Model, Motion, Root, Se3};
@@ -206,7 +205,7 @@ fn modalities(orbital: &Model, ogfm: &Model, vm: &Model) -> Vec<Box<dyn Hls>> {
         Box::new(M3::new(orbital, vm, "tool", cfg).unwrap()),
         Box::new(Baseline::new(BaselineKind::P0, orbital, ogfm, "tool", cfg).unwrap()),
         Box::new(Baseline::new(BaselineKind::P1, orbital, ogfm, "tool", cfg).unwrap()),
-        Box::new(P1Vehicle::new(orbital, vm, "tool", cfg).unwrap()),
+        Box::new(Baseline::on_vehicle(BaselineKind::P1, orbital, vm, "tool", cfg).unwrap()),
     ]
 }
 

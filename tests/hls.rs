@@ -6,7 +6,8 @@ mod common;
 use common::{lwr4, orbital_lwr4, pose_error, rel_err, rkmk4, Rng};
 use orbhls::algorithms::{aba, frame_jacobian};
 use orbhls::hls::{
-    Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, OrbitalState, M1,
+    Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, OrbitalState,
+    VehicleMeasurement, M1,
 };
 use orbhls::spatial::Vec3;
 use orbhls::{Data, Error, Force, Model, Motion, Se3};
@@ -446,5 +447,109 @@ fn bad_inputs_give_typed_errors_and_leave_the_state_unchanged() {
     assert!(matches!(
         M1::new(&orbital, &plant, "nope", HlsConfig::default()),
         Err(Error::UnknownName { .. })
+    ));
+}
+
+/// P1 on a position-controlled vehicle goes through the same checks as every modality: a
+/// negative or NaN `dt` (which once integrated backwards), NaN joints, joints past their limits
+/// and a missing vehicle measurement are typed errors that leave its state and set-point as
+/// they were; a valid period moves the set-point by one Lie-Euler step of the simulated base.
+#[test]
+fn p1_on_a_vehicle_checks_its_inputs_like_every_modality() {
+    let orbital = orbital_lwr4();
+    let vm = orbital_lwr4();
+    let mut p1 = Baseline::on_vehicle(
+        BaselineKind::P1,
+        &orbital,
+        &vm,
+        "tool",
+        HlsConfig::default(),
+    )
+    .unwrap();
+    assert_eq!(p1.method(), orbhls::hls::Method::P1);
+    let q = Q0.to_vec();
+    let qd = vec![0.05; 7];
+    let v0 = Motion::new(Vec3::new(0.01, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.02));
+    p1.reset(&q, &qd, &Se3::identity(), &v0).unwrap();
+    let tau = vec![0.1; 7];
+    let vehicle = VehicleMeasurement {
+        pose: Se3::identity(),
+        twist: v0,
+    };
+    let good = Measurement {
+        q: &q,
+        qd: &qd,
+        f_e: Force::zero(),
+        vehicle: Some(vehicle),
+    };
+    let cmd = ObswCommand {
+        tau_hat: &tau,
+        f_b_hat: Force::zero(),
+    };
+    let first = p1.step(&good, &cmd, DT).unwrap().clone();
+    assert!(
+        first.vehicle_pose.trans.x > 0.0,
+        "the set-point moves with V_b"
+    );
+    let before = (p1.state().clone(), p1.base());
+    let mut nan_q = q.clone();
+    nan_q[3] = f64::NAN;
+    let mut far = q.clone();
+    far[1] = 2.5;
+    let no_vehicle = Measurement {
+        vehicle: None,
+        ..good
+    };
+    let bad: Vec<(Measurement, f64, Error)> = vec![
+        (
+            good,
+            -DT,
+            Error::OutOfRange {
+                what: "dt",
+                value: -DT,
+                reason: "the time step must be positive and finite",
+            },
+        ),
+        (
+            Measurement { q: &nan_q, ..good },
+            DT,
+            Error::NonFinite {
+                what: "q",
+                index: 3,
+            },
+        ),
+        (
+            Measurement { q: &far, ..good },
+            DT,
+            Error::JointLimit {
+                index: 1,
+                value: 2.5,
+                lower: -2.0943951023931953,
+                upper: 2.0943951023931953,
+            },
+        ),
+        (no_vehicle, DT, Error::Missing("vehicle pose and twist")),
+    ];
+    for (i, (m, dt, want)) in bad.iter().enumerate() {
+        assert_eq!(&p1.step(m, &cmd, *dt).unwrap_err(), want, "case {i}");
+        assert_eq!((p1.state().clone(), p1.base()), before, "case {i}");
+    }
+    assert!(p1.step(&good, &cmd, f64::NAN).is_err());
+    assert_eq!((p1.state().clone(), p1.base()), before);
+    // The next valid period continues from the first: the set-point is the simulated base.
+    let next = p1.step(&good, &cmd, DT).unwrap().clone();
+    assert_eq!(next.vehicle_pose, p1.base().0);
+    assert_eq!(next.vehicle_twist, p1.base().1);
+    assert!(next.vehicle_pose.trans.x > first.vehicle_pose.trans.x);
+    // Construction checks: a fixed-base facility is not a vehicle.
+    assert!(matches!(
+        Baseline::on_vehicle(
+            BaselineKind::P1,
+            &orbital,
+            &lwr4(),
+            "tool",
+            HlsConfig::default()
+        ),
+        Err(Error::NeedsFloatingBase(_))
     ));
 }

@@ -76,6 +76,7 @@ fn every_hls_step_allocates_nothing_after_construction() {
         Box::new(M3::new(&orbital, &vm, "tool", cfg).unwrap()),
         Box::new(Baseline::new(BaselineKind::P0, &orbital, &ogfm, "tool", cfg).unwrap()),
         Box::new(Baseline::new(BaselineKind::P1, &orbital, &ogfm, "tool", cfg).unwrap()),
+        Box::new(Baseline::on_vehicle(BaselineKind::P1, &orbital, &vm, "tool", cfg).unwrap()),
     ];
     let q = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
     let qd = [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.05];

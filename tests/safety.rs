@@ -512,28 +512,29 @@ impl Hls for Upset {
     fn method(&self) -> orbhls::hls::Method {
         self.inner.method()
     }
-    fn nq(&self) -> usize {
-        7
+    fn validator(&self) -> &orbhls::hls::Validator {
+        self.inner.validator()
     }
-    fn reset(&mut self, q: &[f64], qd: &[f64], g: &Se3, v: &Motion) -> orbhls::Result<()> {
-        self.inner.reset(q, qd, g, v)
+    fn reset_checked(&mut self, r: orbhls::hls::CheckedReset<'_>) -> orbhls::Result<()> {
+        self.inner.reset_checked(r)
     }
-    fn observe(&mut self, m: &Measurement) -> orbhls::Result<&orbhls::hls::OrbitalState> {
-        self.state = self.inner.observe(m)?.clone();
+    fn observe_checked(
+        &mut self,
+        m: orbhls::hls::CheckedMeasurement<'_>,
+    ) -> orbhls::Result<&orbhls::hls::OrbitalState> {
+        self.state = self.inner.observe_checked(m)?.clone();
         if self.k >= self.at {
             self.state.momentum_map.lin.x += 2.0;
         }
         Ok(&self.state)
     }
-    fn step(
+    fn step_checked(
         &mut self,
-        m: &Measurement,
-        c: &ObswCommand,
-        dt: f64,
+        p: orbhls::hls::CheckedPeriod<'_>,
     ) -> orbhls::Result<&FacilityCommand> {
-        self.observe(m)?;
+        self.observe_checked(p.measurement())?;
         self.k += 1;
-        self.inner.step(m, c, dt)
+        self.inner.step_checked(p)
     }
     fn state(&self) -> &orbhls::hls::OrbitalState {
         &self.state

@@ -20,7 +20,6 @@ use orbhls::hls::{
     VehicleMeasurement, M1, M2, M3,
 };
 use orbhls::safety::{SafetyConfig, Supervisor};
-use orbhls::sim::p1_vehicle::P1Vehicle;
 use orbhls::sim::run::{RunOptions, Runner};
 use orbhls::sim::scenario::{self, ScenarioConfig};
 use orbhls::spatial::{Mat3, Vec3};
@@ -380,9 +379,10 @@ fn build(modality: Modality) -> Box<dyn Hls> {
         Modality::M3 => Box::new(M3::new(orbital, vm, EE, cfg).expect("M3 builds")),
         Modality::P0 => Box::new(baseline(BaselineKind::P0, orbital, ogfm)),
         Modality::P1 => Box::new(baseline(BaselineKind::P1, orbital, ogfm)),
-        Modality::P1Vehicle => {
-            Box::new(P1Vehicle::new(orbital, vm, EE, cfg).expect("P1 (vehicle) builds"))
-        }
+        Modality::P1Vehicle => Box::new(
+            Baseline::on_vehicle(BaselineKind::P1, orbital, vm, EE, cfg)
+                .expect("P1 (vehicle) builds"),
+        ),
     }
 }
 

@@ -490,8 +490,14 @@ class P1(Hls):
     equations, with the joint acceleration obtained by differentiating ``qd`` and a
     first-order low-pass at ``cutoff_hz``: it injects non-physical momentum.
 
+    On a fixed-base ``ogfm`` the arm is driven as in :class:`M1`; on a floating one (a
+    position-controlled vehicle carrying the arm, as for :class:`M3`) the integrated spacecraft
+    pose and twist are the vehicle's set-points and ``step`` returns
+    ``(tau, vehicle_pose, vehicle_twist)`` as :class:`M3` does.
+
     Args:
-        orbital, ogfm, ee_frame, limit_tolerance: as :class:`M1`.
+        orbital, ogfm, ee_frame, limit_tolerance: as :class:`M1` (``ogfm`` may also be a
+            floating vehicle-manipulator model).
         cutoff_hz: cut-off frequency of the low-pass (Hz), positive.
     """
 
@@ -514,8 +520,9 @@ class P1(Hls):
         dt: float = 1e-3,
         vehicle_pose: _ArrayLike | None = None,
         vehicle_twist: _ArrayLike | None = None,
-    ) -> _Vector:
-        """Joint torques (N m, shape (nq,)); then advances the spacecraft by ``dt``."""
+    ) -> _Vector | tuple[_Vector, _Matrix, _Vector]:
+        """Joint torques (N m, shape (nq,)) on a fixed base, ``(tau, vehicle_pose,
+        vehicle_twist)`` on a vehicle; then advances the spacecraft by ``dt``."""
 
 # -------------------------------------------------------------------------------------------
 # Scenario runner

@@ -148,26 +148,3 @@ pub enum Error {
 
 /// Result with the core's [`Error`](enum@Error).
 pub type Result<T> = std::result::Result<T, Error>;
-
-/// Checks that `x` has length `expected`.
-#[inline]
-pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
-    if x.len() == expected {
-        Ok(())
-    } else {
-        Err(Error::Dimension {
-            what,
-            expected,
-            got: x.len(),
-        })
-    }
-}
-
-/// Checks that every entry of `x` is finite.
-#[inline]
-pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
-    match x.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(index) => Err(Error::NonFinite { what, index }),
-    }
-}

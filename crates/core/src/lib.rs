@@ -23,13 +23,16 @@ pub mod linalg;
 pub mod lp;
 pub mod maps;
 pub mod model;
+pub mod orbital;
 pub mod safety;
 mod sincos;
 pub mod spatial;
 pub mod urdf;
+pub mod validate;
 
 pub use data::Data;
 pub use error::{Error, Result};
 pub use model::{Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, Root};
+pub use orbital::{OrbitalRobot, OrbitalState};
 pub use spatial::{Force, Inertia, Motion, Se3};
 pub use urdf::{model_from_urdf_file, model_from_urdf_str};

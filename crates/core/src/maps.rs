@@ -16,10 +16,11 @@ use crate::algorithms::kinematics::local_poses;
 use crate::algorithms::rnea::rnea_with_wrench_after_poses;
 use crate::algorithms::{frame_jacobian_transpose_mul, rnea};
 use crate::data::Data;
-use crate::error::{check_len, Result};
+use crate::error::Result;
 use crate::lp::LpData;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Se3, Vec6};
+use crate::validate::check_len;
 
 /// Theorem 1 for a fixed-base OGFM, eq. (13), into `tau` (length n): the facility's inverse
 /// dynamics with gravity at the orbital robot's `q̈*`, minus the measured wrench it feels.

@@ -112,6 +112,7 @@ pub struct PyHls {
     inner: Arc<Mutex<Box<dyn Hls + Send>>>,
     method: Method,
     nq: usize,
+    vehicle: bool,
 }
 
 impl PyHls {
@@ -119,6 +120,7 @@ impl PyHls {
         Self {
             method: hls.method(),
             nq: hls.nq(),
+            vehicle: hls.validator().needs_vehicle(),
             inner: Arc::new(Mutex::new(hls)),
         }
     }
@@ -133,7 +135,7 @@ impl PyHls {
     }
 
     fn needs_vehicle(&self) -> bool {
-        matches!(self.method, Method::M2 | Method::M3)
+        self.vehicle
     }
 
     fn inputs(
@@ -228,8 +230,8 @@ impl PyHls {
     /// The facility command for the period starting now, from the measurements and the
     /// simulated state now; then advances the simulated spacecraft by ``dt`` (s).
     ///
-    /// Returns the joint torques (M1, P0, P1), ``(tau, vehicle_wrench)`` (M2) or
-    /// ``(tau, vehicle_pose, vehicle_twist)`` (M3).
+    /// Returns the joint torques (M1, P0, P1 on a fixed base), ``(tau, vehicle_wrench)`` (M2)
+    /// or ``(tau, vehicle_pose, vehicle_twist)`` (M3, P1 on a vehicle).
     #[pyo3(
         signature = (
             q, qd, tau_hat, f_b_hat = None, f_e = None, dt = None, vehicle_pose = None,
@@ -266,12 +268,12 @@ impl PyHls {
             })
             .map_err(core_err)?;
         let tau = vec_out(py, &cmd.tau).into_any();
-        Ok(match self.method {
-            Method::M1 | Method::P0 | Method::P1 => tau,
-            Method::M2 => {
+        Ok(match (self.method, self.vehicle) {
+            (_, false) => tau,
+            (Method::M2, true) => {
                 PyTuple::new(py, [tau, force_out(py, &cmd.vehicle_wrench).into_any()])?.into_any()
             }
-            Method::M3 => PyTuple::new(
+            (_, true) => PyTuple::new(
                 py,
                 [
                     tau,
@@ -515,7 +517,10 @@ impl PyP0 {
 
 /// P1 (baseline): the arm as in M1; the spacecraft from the first row of the Hamel
 /// equations, with the joint acceleration from differentiated ``qd`` low-pass filtered at
-/// ``cutoff_hz`` (Hz, first order). ``step`` returns the joint torques (N m), shape (nq,).
+/// ``cutoff_hz`` (Hz, first order). On a fixed-base ``ogfm`` the arm is driven as in M1 and
+/// ``step`` returns the joint torques (N m), shape (nq,); on a floating one (a
+/// position-controlled vehicle carrying the arm) as in M3, and ``step`` returns
+/// ``(tau, vehicle_pose, vehicle_twist)`` with the integrated spacecraft as the set-point.
 /// Args as M1, plus ``cutoff_hz``.
 #[pyclass(name = "P1", module = "orbhls", extends = PyHls, frozen)]
 pub struct PyP1;
@@ -546,7 +551,13 @@ impl PyP1 {
         let ee_frame = str_arg(ee_frame, "ee_frame")?;
         let ee_frame = ee_frame.as_str();
         init(
-            py.detach(|| Baseline::new(BaselineKind::P1, o, f, ee_frame, cfg)),
+            py.detach(|| {
+                if f.is_floating() {
+                    Baseline::on_vehicle(BaselineKind::P1, o, f, ee_frame, cfg)
+                } else {
+                    Baseline::new(BaselineKind::P1, o, f, ee_frame, cfg)
+                }
+            }),
             PyP1,
         )
     }

@@ -3,7 +3,8 @@
 use std::sync::{Arc, Mutex};
 
 use orbhls_core::hls::{
-    FacilityCommand, Hls, Measurement, Method, ObswCommand, OrbitalState, VehicleMeasurement,
+    CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls, Measurement, Method,
+    ObswCommand, OrbitalState, Validator, VehicleMeasurement,
 };
 use orbhls_core::safety::{Fault, SafetyConfig, Supervisor};
 use orbhls_core::spatial::{Force, Motion, Se3};
@@ -23,7 +24,7 @@ use crate::model::PyModel;
 struct Shared {
     hls: Arc<Mutex<Box<dyn Hls + Send>>>,
     method: Method,
-    nq: usize,
+    validator: Validator,
     state: OrbitalState,
     cmd: FacilityCommand,
 }
@@ -37,45 +38,44 @@ fn copy_state(dst: &mut OrbitalState, src: &OrbitalState) {
     dst.qd.copy_from(&src.qd);
 }
 
+fn copy_command(dst: &mut FacilityCommand, src: &FacilityCommand) {
+    dst.tau.copy_from(&src.tau);
+    dst.vehicle_wrench = src.vehicle_wrench;
+    dst.vehicle_pose = src.vehicle_pose;
+    dst.vehicle_twist = src.vehicle_twist;
+}
+
 impl Hls for Shared {
     fn method(&self) -> Method {
         self.method
     }
-    fn nq(&self) -> usize {
-        self.nq
-    }
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> orbhls_core::Result<()> {
-        let hls = Arc::clone(&self.hls);
-        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
-        h.reset(q, qd, g_b, v_b)?;
-        copy_state(&mut self.state, h.state());
-        Ok(())
-    }
-    fn observe(&mut self, m: &Measurement) -> orbhls_core::Result<&OrbitalState> {
-        let hls = Arc::clone(&self.hls);
-        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
-        let s = h.observe(m)?;
-        copy_state(&mut self.state, s);
-        Ok(&self.state)
-    }
-    fn step(
-        &mut self,
-        m: &Measurement,
-        c: &ObswCommand,
-        dt: f64,
-    ) -> orbhls_core::Result<&FacilityCommand> {
-        let hls = Arc::clone(&self.hls);
-        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
-        let cmd = h.step(m, c, dt)?;
-        self.cmd.tau.copy_from(&cmd.tau);
-        self.cmd.vehicle_wrench = cmd.vehicle_wrench;
-        self.cmd.vehicle_pose = cmd.vehicle_pose;
-        self.cmd.vehicle_twist = cmd.vehicle_twist;
-        copy_state(&mut self.state, h.state());
-        Ok(&self.cmd)
+    fn validator(&self) -> &Validator {
+        &self.validator
     }
     fn state(&self) -> &OrbitalState {
         &self.state
+    }
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> orbhls_core::Result<()> {
+        let hls = Arc::clone(&self.hls);
+        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
+        h.reset_checked(r)?;
+        copy_state(&mut self.state, h.state());
+        Ok(())
+    }
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> orbhls_core::Result<&OrbitalState> {
+        let hls = Arc::clone(&self.hls);
+        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
+        let s = h.observe_checked(m)?;
+        copy_state(&mut self.state, s);
+        Ok(&self.state)
+    }
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> orbhls_core::Result<&FacilityCommand> {
+        let hls = Arc::clone(&self.hls);
+        let mut h = hls.lock().unwrap_or_else(|e| e.into_inner());
+        let cmd = h.step_checked(p)?;
+        copy_command(&mut self.cmd, cmd);
+        copy_state(&mut self.state, h.state());
+        Ok(&self.cmd)
     }
 }
 
@@ -306,14 +306,15 @@ impl PySupervisor {
                 .map_or(d.vehicle_damping, |v| [v[0], v[1]]),
         };
         let shared = h.shared();
-        let (method, nq, state) = {
+        let (method, validator, state) = {
             let g = shared.lock().unwrap_or_else(|e| e.into_inner());
-            (g.method(), g.nq(), g.state().clone())
+            (g.method(), g.validator().clone(), g.state().clone())
         };
+        let nq = validator.nq();
         let inner = Shared {
             hls: shared,
             method,
-            nq,
+            validator,
             state,
             cmd: FacilityCommand {
                 tau: nalgebra::DVector::zeros(nq),

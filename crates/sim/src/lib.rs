@@ -11,7 +11,6 @@
 //! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
-//! - [`p1_vehicle`]: the P1 baseline on a position-controlled vehicle;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
 //!   [`log`]: MCAP logs.
 //!
@@ -28,7 +27,6 @@ pub mod integrator;
 pub mod log;
 pub mod metrics;
 pub mod obsw;
-pub mod p1_vehicle;
 pub mod plant;
 pub mod reference;
 pub mod run;

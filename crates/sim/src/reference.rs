@@ -2,10 +2,7 @@
 //! same OBSW, the same pushes and the same client structure (fixed in the inertial frame), the
 //! OBSW seeing its exact state at the same control rate. Every HLS run is scored against it.
 
-use orbhls_core::hls::OrbitalState;
-use orbhls_core::lp::{decouple, set_base_twist, LpData};
-use orbhls_core::spatial::Vec3;
-use orbhls_core::{Data, Force, Model, Motion, Se3};
+use orbhls_core::{Force, Model, Motion, OrbitalRobot, OrbitalState, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 use crate::error::{Result, SimError};
@@ -18,11 +15,7 @@ pub struct Reference {
     obsw: Box<dyn Obsw>,
     out: ObswOutput,
     act: Actuation,
-    model: Model,
-    data: Data,
-    lp: LpData,
-    ee: orbhls_core::FrameId,
-    state: OrbitalState,
+    orbital: OrbitalRobot,
     wrench: Force,
     status: ContactStatus,
 }
@@ -41,27 +34,17 @@ impl Reference {
         v_b0: &Motion,
         substeps: usize,
     ) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
-        let ee = model.frame_id(ee_frame)?;
+        let mut robot = OrbitalRobot::new(orbital, ee_frame)?;
+        robot.configure(q0)?.with_base_twist(g_b0, v_b0, qd0)?;
+        let model = robot.model().clone();
         let n = model.nq();
-        let arm = Arm::new(model.clone(), ee, Friction::none(n));
+        let arm = Arm::new(model, robot.ee_frame(), Friction::none(n));
         Ok(Self {
             robot: ImpedanceVehicle::new(arm, *g_b0, v_b0, q0, qd0, substeps),
             obsw,
             out: ObswOutput::new(n),
             act: Actuation::new(n, *g_b0),
-            data: Data::new(&model),
-            lp: LpData::new(&model)?,
-            ee,
-            state: OrbitalState {
-                g_b: *g_b0,
-                v_b: *v_b0,
-                mu: Motion::zero(),
-                momentum_map: Force::zero(),
-                q: nalgebra::DVector::from_column_slice(q0),
-                qd: nalgebra::DVector::from_column_slice(qd0),
-            },
-            model,
+            orbital: robot,
             wrench: Force::zero(),
             status: ContactStatus::default(),
         })
@@ -73,31 +56,19 @@ impl Reference {
             .robot
             .base()
             .expect("the orbital robot has a floating base");
-        let s = &mut self.state;
-        s.q.copy_from_slice(self.robot.q());
-        s.qd.copy_from_slice(self.robot.qd());
-        decouple(
-            &self.model,
-            &mut self.data,
-            &mut self.lp,
-            s.q.as_slice(),
-            None,
-            self.ee,
-        )
-        .map_err(|e| SimError::core(t, e))?;
-        set_base_twist(&mut self.lp, &base.pose, &base.twist, s.qd.as_slice());
-        s.g_b = base.pose;
-        s.v_b = base.twist;
-        s.mu = self.lp.mu;
-        s.momentum_map = self.lp.momentum_map;
+        let core = |e| SimError::core(t, e);
+        self.orbital
+            .configure(self.robot.q())
+            .and_then(|c| c.with_base_twist(&base.pose, &base.twist, self.robot.qd()))
+            .map_err(core)?;
         (self.wrench, self.status) = self.robot.external_wrench(env, t);
-        Ok(&self.state)
+        Ok(self.orbital.state())
     }
 
     /// Runs the OBSW on the last observed state and advances by `dt`.
     pub fn advance(&mut self, env: &Environment, t: f64, dt: f64) -> Result<()> {
         self.obsw
-            .command(t, &self.state, &mut self.out)
+            .command(t, self.orbital.state(), &mut self.out)
             .map_err(|e| SimError::core(t, e))?;
         self.act.tau.copy_from_slice(&self.out.tau_hat);
         self.act.vehicle_wrench = self.out.f_b_hat;
@@ -106,7 +77,7 @@ impl Reference {
 
     /// The last observed state.
     pub fn state(&self) -> &OrbitalState {
-        &self.state
+        self.orbital.state()
     }
     /// The external wrench at the tool (tool frame) and the contact status at the last
     /// observation.
@@ -119,6 +90,6 @@ impl Reference {
     }
     /// The orbital model (no gravity).
     pub fn model(&self) -> &Model {
-        &self.model
+        self.orbital.model()
     }
 }

@@ -19,12 +19,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use orbhls_core::hls::Method;
-use orbhls_core::hls::{FacilityCommand, Hls, Measurement, ObswCommand, OrbitalState};
-use orbhls_core::lp::{decouple, set_base_twist, LpData};
+use orbhls_core::hls::{Hls, ObswCommand};
 use orbhls_core::safety::Supervisor;
-use orbhls_core::spatial::Vec3;
-use orbhls_core::spatial::{Motion, Se3};
-use orbhls_core::{Data, Force, FrameId, Model};
+use orbhls_core::{Force, OrbitalRobot};
 
 use crate::contact::Environment;
 use crate::error::{Result, SimError};
@@ -51,66 +48,16 @@ pub struct RunOptions {
     pub deterministic: bool,
 }
 
-/// A boxed modality as an [`Hls`] (for the supervisor).
-pub struct DynHls(pub Box<dyn Hls>);
-
-impl Hls for DynHls {
-    fn method(&self) -> Method {
-        self.0.method()
-    }
-    fn nq(&self) -> usize {
-        self.0.nq()
-    }
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> orbhls_core::Result<()> {
-        self.0.reset(q, qd, g_b, v_b)
-    }
-    fn observe(&mut self, m: &Measurement) -> orbhls_core::Result<&OrbitalState> {
-        self.0.observe(m)
-    }
-    fn step(
-        &mut self,
-        m: &Measurement,
-        c: &ObswCommand,
-        dt: f64,
-    ) -> orbhls_core::Result<&FacilityCommand> {
-        self.0.step(m, c, dt)
-    }
-    fn state(&self) -> &OrbitalState {
-        self.0.state()
-    }
-}
-
 /// The momentum map measured on a vehicle facility: the orbital robot's `𝒥` at the measured
 /// vehicle pose, its filtered twist and the measured joints.
-struct FacilityMomentum {
-    model: Model,
-    data: Data,
-    lp: LpData,
-    ee: FrameId,
-}
+struct FacilityMomentum(OrbitalRobot);
 
 impl FacilityMomentum {
-    fn new(orbital: &Model, ee: &str) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
-        Ok(Self {
-            ee: model.frame_id(ee)?,
-            data: Data::new(&model),
-            lp: LpData::new(&model)?,
-            model,
-        })
-    }
     fn of(&mut self, r: &Reading) -> orbhls_core::Result<Option<Force>> {
         let Some(v) = r.vehicle else { return Ok(None) };
-        decouple(
-            &self.model,
-            &mut self.data,
-            &mut self.lp,
-            &r.q,
-            None,
-            self.ee,
-        )?;
-        set_base_twist(&mut self.lp, &v.pose, &v.twist, &r.qd);
-        Ok(Some(self.lp.momentum_map))
+        let robot = self.0.configure(&r.q)?;
+        let moving = robot.with_base_twist(&v.pose, &v.twist, &r.qd)?;
+        Ok(Some(moving.state().momentum_map))
     }
 }
 
@@ -127,7 +74,7 @@ pub struct Runner {
     meas_delay: Delay<Reading>,
     cmd_delay: Option<Delay<Actuation>>,
     command_delay: usize,
-    hls: Supervisor<DynHls>,
+    hls: Supervisor<Box<dyn Hls>>,
     obsw: Box<dyn Obsw>,
     out: ObswOutput,
     act: Actuation,
@@ -174,7 +121,7 @@ impl Runner {
         let ee = c.orbital.ee_frame.as_str();
         let env = build::environment(c);
         let mut plant = build::plant(s).map_err(core_at(0.0))?;
-        let inner = DynHls(build::hls(s, method).map_err(core_at(0.0))?);
+        let inner = build::hls(s, method).map_err(core_at(0.0))?;
         let mut hls = Supervisor::new(inner, &s.orbital, &s.facility, ee, build::safety_config(c))
             .map_err(|e| {
                 SimError::config(s.path.display().to_string(), format!("`safety`: {e}"))
@@ -216,7 +163,9 @@ impl Runner {
             out: ObswOutput::new(q0.len()),
             act: Actuation::new(q0.len(), g_b0),
             metrics: Metrics::new(s.steps(), c.dt),
-            facility_momentum: FacilityMomentum::new(&s.orbital, ee).map_err(core_at(0.0))?,
+            facility_momentum: FacilityMomentum(
+                OrbitalRobot::new(&s.orbital, ee).map_err(core_at(0.0))?,
+            ),
             env,
             plant,
             sensors,

@@ -26,20 +26,21 @@ pub use kinematics::{
 pub use momentum::{locked_inertia, locked_inertia_derivative, momentum};
 pub use rnea::{bias_forces, generalized_gravity, rnea};
 
-use crate::error::{check_len, Result};
+use crate::error::Result;
 use crate::model::Model;
 use crate::spatial::{Motion, Se3, Vec3};
+use crate::validate::check_len;
 
 /// Checks `q` (length `nq`).
 #[inline]
 pub(crate) fn check_q(model: &Model, q: &[f64]) -> Result<()> {
-    check_len("q", q, model.nq())
+    Ok(check_len("q", q, model.nq())?)
 }
 
 /// Checks a velocity-sized vector (length `nv`).
 #[inline]
 pub(crate) fn check_v(model: &Model, what: &'static str, v: &[f64]) -> Result<()> {
-    check_len(what, v, model.nv())
+    Ok(check_len(what, v, model.nv())?)
 }
 
 /// Gravity as a root-frame acceleration offset `[-Rᵀ g; 0]`: the root's acceleration in the

@@ -9,9 +9,10 @@ use crate::algorithms::crba::composite_inertias;
 use crate::algorithms::kinematics::{poses, velocities};
 use crate::algorithms::{check_q, check_v};
 use crate::data::Data;
-use crate::error::{check_len, Result};
+use crate::error::Result;
 use crate::model::Model;
 use crate::spatial::{Force, Mat6};
+use crate::validate::check_len;
 
 /// Spatial momentum at the root, in the root frame (force-first layout); also in
 /// `data.momentum`. For a fixed base it is the arm's momentum about the base frame.

@@ -1,25 +1,29 @@
-//! The baselines of Sec. VI, with the same interface as the proposed modalities; the arm is
-//! driven by Theorem 1 (eq. 13) as in M1, only the spacecraft simulation differs.
+//! The baselines of Sec. VI, with the same interface as the proposed modalities; only the
+//! spacecraft simulation differs from M1 (fixed-base arm, Theorem 1, eq. 13) and M3 (vehicle,
+//! the joint rows of the general vehicle map, set-points from the simulated base):
 //!
 //! - P0: the full Hamel equations (3) with state `(g_b, V_b)` and actuation `[F̂_b; τ̂]`:
 //!   `V̇_b` is the orbital robot's model acceleration, so residual torques in `τ̂` (for example
 //!   gravity-compensation error) make the spacecraft drift.
 //! - P1: only the first row of (3), `M_b V̇_b = F̂_b + J_bᵀ F_e − M_bq q̈̃ − c_b`, with `q̈̃`
-//!   from numerically differentiated `q̇` and a first-order low-pass (cut-off
+//!   from numerically differentiated `q̇` through a first-order [`LowPass`] (cut-off
 //!   [`HlsConfig::p1_cutoff_hz`], 10 Hz by default): it injects non-physical momentum.
-
-use nalgebra::DVector;
+//!
+//! On a position-controlled vehicle ([`Baseline::on_vehicle`], the paper's Fig. 11) the
+//! integrated `(g_b, V_b)` is the vehicle's set-point and the arm torques are the joint rows of
+//! the vehicle-manipulator's inverse dynamics at `(V̇_b, q̈*)`.
 
 use crate::error::{Error, Result};
-use crate::hls::facility::FixedFacility;
-use crate::hls::orbital::OrbitalSim;
+use crate::hls::facility::{FixedFacility, VehicleFacility};
 use crate::hls::{
-    check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
-    Method, ObswCommand, OrbitalState,
+    orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
+    HlsConfig, LowPass, Measurement, Method, OrbitalRobot, OrbitalState, Validator,
 };
 use crate::integrate::integrate_base_twist;
 use crate::model::Model;
-use crate::spatial::{Motion, Se3, Vec6};
+use crate::orbital::Accelerated;
+use crate::spatial::{Force, Motion, Se3, Vec6};
+use crate::validate::check_facility_command;
 
 /// Which baseline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,19 +34,24 @@ pub enum BaselineKind {
     P1,
 }
 
-/// A baseline HLS (P0 or P1) on a fixed-base OGFM.
+/// The facility a baseline drives.
+#[derive(Clone, Debug)]
+enum Facility {
+    Fixed(FixedFacility),
+    Vehicle(VehicleFacility),
+}
+
+/// A baseline HLS (P0 or P1) on a fixed-base OGFM or a position-controlled vehicle.
 #[derive(Clone, Debug)]
 pub struct Baseline {
     kind: BaselineKind,
-    orb: OrbitalSim,
-    facility: FixedFacility,
+    orb: OrbitalRobot,
+    facility: Facility,
     g_b: Se3,
     v_b: Motion,
-    config: HlsConfig,
+    validator: Validator,
     cmd: FacilityCommand,
-    prev_qd: DVector<f64>,
-    qdd_filtered: DVector<f64>,
-    qdd_next: DVector<f64>,
+    filter: LowPass,
 }
 
 impl Baseline {
@@ -54,50 +63,87 @@ impl Baseline {
         ee_frame: &str,
         config: HlsConfig,
     ) -> Result<Self> {
-        let facility = FixedFacility::new(ogfm, orbital, ee_frame, "the baseline facility (OGFM)")?;
-        if !(config.p1_cutoff_hz.is_finite() && config.p1_cutoff_hz > 0.0) {
-            return Err(Error::OutOfRange {
-                what: "p1_cutoff_hz",
-                value: config.p1_cutoff_hz,
-                reason: "must be positive",
-            });
-        }
-        let orb = OrbitalSim::new(orbital, ogfm, ee_frame)?;
-        let n = ogfm.nq();
+        config.check()?;
+        let what = "the baseline facility (OGFM)";
+        let facility = Facility::Fixed(FixedFacility::new(ogfm, orbital, ee_frame, what)?);
+        Self::with_facility(kind, orbital, ogfm, ee_frame, config, facility, false)
+    }
+
+    /// A P0 or P1 HLS of `orbital` on the position-controlled vehicle-manipulator `vm` (a
+    /// floating model rooted at the vehicle flange), as M3 drives it.
+    pub fn on_vehicle(
+        kind: BaselineKind,
+        orbital: &Model,
+        vm: &Model,
+        ee_frame: &str,
+        config: HlsConfig,
+    ) -> Result<Self> {
+        config.check()?;
+        let what = "the baseline's vehicle (vehicle-manipulator)";
+        let facility = Facility::Vehicle(VehicleFacility::new(vm, ee_frame, what)?);
+        Self::with_facility(kind, orbital, vm, ee_frame, config, facility, true)
+    }
+
+    fn with_facility(
+        kind: BaselineKind,
+        orbital: &Model,
+        facility_model: &Model,
+        ee_frame: &str,
+        config: HlsConfig,
+        facility: Facility,
+        vehicle: bool,
+    ) -> Result<Self> {
+        let orb = orbital_robot(orbital, facility_model, ee_frame)?;
+        let n = orb.nq();
         Ok(Self {
             kind,
             facility,
             g_b: Se3::identity(),
             v_b: Motion::zero(),
-            config,
+            validator: config.validator(facility_model, vehicle),
             cmd: FacilityCommand::new(n),
-            prev_qd: DVector::zeros(n),
-            qdd_filtered: DVector::zeros(n),
-            qdd_next: DVector::zeros(n),
+            filter: LowPass::new(n, config.p1_cutoff_hz),
             orb,
         })
     }
 
-    /// P1's filtered joint acceleration `q̈̃` for this period, into `qdd_next`.
-    fn filtered_acceleration(&mut self, qd: &[f64], dt: f64) {
-        let tau_f = 1.0 / (2.0 * std::f64::consts::PI * self.config.p1_cutoff_hz);
-        let alpha = dt / (dt + tau_f);
-        for i in 0..qd.len() {
-            let raw = (qd[i] - self.prev_qd[i]) / dt;
-            self.qdd_next[i] = self.qdd_filtered[i] + alpha * (raw - self.qdd_filtered[i]);
+    /// The simulated spacecraft pose and body twist (already advanced by the last step).
+    pub fn base(&self) -> (Se3, Motion) {
+        (self.g_b, self.v_b)
+    }
+}
+
+/// P1's base acceleration `M_b⁻¹ (F̂_b + J_bᵀ F_e − c_b − M_bq q̈̃)` from the first row of (3).
+fn p1_base_acceleration(orb: &Accelerated, f_b_hat: &Force, qdd_filtered: &[f64]) -> Motion {
+    let lp = orb.lp();
+    let mut rhs: Vec6 = orb.base_wrench(f_b_hat).to_vec6() - lp.c_b.to_vec6();
+    for (k, qdd) in qdd_filtered.iter().enumerate() {
+        for r in 0..6 {
+            rhs[r] -= lp.m_bq[(r, k)] * qdd;
         }
     }
+    Motion::from_vec6(&lp.solve_m_b(&rhs))
+}
 
-    /// P1's base acceleration from the first row of (3) with `q̈̃`.
-    fn p1_base_acceleration(&self, c: &ObswCommand) -> Motion {
-        let lp = &self.orb.lp;
-        let mut rhs: Vec6 = self.orb.base_wrench(c).to_vec6() - lp.c_b.to_vec6();
-        for (k, qdd) in self.qdd_next.iter().enumerate() {
-            for r in 0..6 {
-                rhs[r] -= lp.m_bq[(r, k)] * qdd;
+impl Baseline {
+    /// The facility command at the measurement with the spacecraft acceleration `vdot_b`.
+    fn facility_command(
+        facility: &mut Facility,
+        orb: &Accelerated,
+        m: &Measurement,
+        vdot_b: &Motion,
+        cmd: &mut FacilityCommand,
+    ) -> Result<()> {
+        match facility {
+            Facility::Fixed(f) => f.torques(orb, m, cmd.tau.as_mut_slice()),
+            Facility::Vehicle(f) => {
+                let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
+                let qdd = orb.lp().qdd.as_slice();
+                let mut unused = Force::zero();
+                f.inverse_dynamics(m, &v, vdot_b, qdd, &mut unused, cmd.tau.as_mut_slice())?;
             }
         }
-        Motion::from_vec6(&lp.solve_m_b(&rhs))
+        Ok(())
     }
 }
 
@@ -109,38 +155,48 @@ impl Hls for Baseline {
         }
     }
 
-    fn nq(&self) -> usize {
-        self.facility.model.nq()
+    fn validator(&self) -> &Validator {
+        &self.validator
     }
 
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
-        check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.orb.reset_from_twist(q, qd, g_b, v_b)?;
-        self.g_b = *g_b;
-        self.v_b = *v_b;
-        self.prev_qd.copy_from_slice(qd);
-        self.qdd_filtered.fill(0.0);
+    fn state(&self) -> &OrbitalState {
+        self.orb.state()
+    }
+
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
+        self.orb
+            .configure(r.q)?
+            .with_base_twist(r.g_b, r.v_b, r.qd)?;
+        self.g_b = *r.g_b;
+        self.v_b = *r.v_b;
+        self.filter.reset(r.qd);
+        if let Facility::Vehicle(_) = self.facility {
+            self.cmd.vehicle_pose = *r.g_b;
+            self.cmd.vehicle_twist = *r.v_b;
+        }
         Ok(())
     }
 
-    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.facility.model, m, self.config.limit_tolerance, false)?;
-        self.orb.observe_twist(&self.g_b, &self.v_b, m.q, m.qd)?;
-        Ok(&self.orb.state)
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
+        let m = m.get();
+        self.orb
+            .configure(m.q)?
+            .with_base_twist(&self.g_b, &self.v_b, m.qd)?;
+        Ok(self.orb.state())
     }
 
-    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
-        check_command(self.nq(), c, dt)?;
-        self.observe(m)?;
-        self.orb.accelerations(m.qd, c, &m.f_e);
-        self.facility
-            .torques(&self.orb, m, self.cmd.tau.as_mut_slice());
-        self.cmd.check_finite()?;
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
+        let (m, c, dt) = (p.measurement().get(), p.command(), p.dt());
+        let orb = self
+            .orb
+            .configure(m.q)?
+            .with_base_twist(&self.g_b, &self.v_b, m.qd)?
+            .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
         let vdot_b = match self.kind {
-            BaselineKind::P0 => self.orb.lp.vdot_b,
+            BaselineKind::P0 => orb.lp().vdot_b,
             BaselineKind::P1 => {
-                self.filtered_acceleration(m.qd, dt);
-                self.p1_base_acceleration(c)
+                let qdd = self.filter.peek(m.qd, dt);
+                p1_base_acceleration(&orb, &c.f_b_hat, qdd)
             }
         };
         if !vdot_b.is_finite() {
@@ -149,16 +205,24 @@ impl Hls for Baseline {
                 index: 0,
             });
         }
-        integrate_base_twist(&mut self.g_b, &mut self.v_b, &vdot_b, dt);
-        if self.kind == BaselineKind::P1 {
-            self.qdd_filtered.copy_from(&self.qdd_next);
-            self.prev_qd.copy_from_slice(m.qd);
+        Self::facility_command(&mut self.facility, &orb, m, &vdot_b, &mut self.cmd)?;
+        let (mut g_b, mut v_b) = (self.g_b, self.v_b);
+        integrate_base_twist(&mut g_b, &mut v_b, &vdot_b, dt);
+        if let Facility::Vehicle(_) = self.facility {
+            self.cmd.vehicle_pose = g_b;
+            self.cmd.vehicle_twist = v_b;
         }
-        self.orb.invalidate();
+        check_facility_command(&self.cmd)?;
+        if !(g_b.is_finite() && v_b.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "baseline base state",
+                index: 0,
+            });
+        }
+        (self.g_b, self.v_b) = (g_b, v_b);
+        if self.kind == BaselineKind::P1 {
+            self.filter.commit(m.qd);
+        }
         Ok(&self.cmd)
-    }
-
-    fn state(&self) -> &OrbitalState {
-        &self.orb.state
     }
 }

@@ -1,12 +1,17 @@
-//! The fixed-base OGFM side shared by M1 and the baselines: Theorem 1, eq. (13).
+//! The facility side of the modalities: the fixed-base OGFM of M1 and the baselines
+//! (Theorem 1, eq. 13), and the vehicle-manipulator of M2, M3 and P1 on a vehicle (the general
+//! vehicle map, whose joint rows are Theorem 1, eq. 11, in inverse-dynamics form).
+
+use nalgebra::DVector;
 
 use crate::algorithms::kinematics::local_poses;
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::hls::orbital::OrbitalSim;
-use crate::hls::Measurement;
-use crate::maps::theorem1_fixed_after_poses;
+use crate::hls::{stack, Measurement, VehicleMeasurement};
+use crate::maps::{general_vehicle_map, theorem1_fixed_after_poses};
 use crate::model::{FrameId, Model};
+use crate::orbital::Accelerated;
+use crate::spatial::{Force, Motion};
 
 /// A fixed-base facility arm with its workspace.
 #[derive(Clone, Debug)]
@@ -32,13 +37,67 @@ impl FixedFacility {
     }
 
     /// Theorem 1 (eq. 13) at the measurement, after the orbital robot's accelerations.
-    pub fn torques(&mut self, orb: &OrbitalSim, m: &Measurement, tau: &mut [f64]) {
+    pub fn torques(&mut self, orb: &Accelerated, m: &Measurement, tau: &mut [f64]) {
         if self.shared_kinematics {
-            self.data.li_m_i.copy_from_slice(&orb.data.li_m_i);
+            self.data.li_m_i.copy_from_slice(&orb.data().li_m_i);
         } else {
             local_poses(&self.model, &mut self.data, m.q);
         }
-        let qdd = orb.lp.qdd.as_slice();
+        let qdd = orb.lp().qdd.as_slice();
         theorem1_fixed_after_poses(&self.model, &mut self.data, m.qd, qdd, &m.f_e, self.ee, tau);
+    }
+}
+
+/// A vehicle carrying the arm (the floating vehicle-manipulator, rooted at the vehicle flange
+/// `{B}`), driven by its inverse dynamics at the orbital robot's accelerations.
+#[derive(Clone, Debug)]
+pub(crate) struct VehicleFacility {
+    pub model: Model,
+    pub data: Data,
+    pub ee: FrameId,
+    v_full: DVector<f64>,
+    a_full: DVector<f64>,
+}
+
+impl VehicleFacility {
+    pub fn new(vm: &Model, ee_frame: &str, what: &'static str) -> Result<Self> {
+        if !vm.is_floating() {
+            return Err(Error::NeedsFloatingBase(what));
+        }
+        Ok(Self {
+            ee: vm.frame_id(ee_frame)?,
+            data: Data::new(vm),
+            v_full: DVector::zeros(vm.nv()),
+            a_full: DVector::zeros(vm.nv()),
+            model: vm.clone(),
+        })
+    }
+
+    /// The general vehicle map at the measured vehicle motion and joints, with the base
+    /// acceleration `vdot_b` and the joint accelerations `qdd`: the vehicle wrench and the arm
+    /// torques `[F̄_cmd; τ_2] = ID_vm(g_b, q, V̄, [V̇_b; q̈]) − J̄ᵀ F_e` (gravity included).
+    pub fn inverse_dynamics(
+        &mut self,
+        m: &Measurement,
+        v: &VehicleMeasurement,
+        vdot_b: &Motion,
+        qdd: &[f64],
+        wrench: &mut Force,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        stack(&mut self.v_full, &v.twist, m.qd);
+        stack(&mut self.a_full, vdot_b, qdd);
+        general_vehicle_map(
+            &self.model,
+            &mut self.data,
+            &v.pose,
+            m.q,
+            self.v_full.as_slice(),
+            self.a_full.as_slice(),
+            &m.f_e,
+            self.ee,
+            wrench,
+            tau,
+        )
     }
 }

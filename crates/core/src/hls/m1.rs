@@ -6,22 +6,21 @@
 
 use crate::error::Result;
 use crate::hls::facility::FixedFacility;
-use crate::hls::orbital::OrbitalSim;
 use crate::hls::{
-    check_command, check_measurement, check_reset, FacilityCommand, Hls, HlsConfig, Measurement,
-    Method, ObswCommand, OrbitalState,
+    orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
+    HlsConfig, Method, OrbitalRobot, OrbitalState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
-use crate::spatial::{Motion, Se3};
+use crate::validate::check_facility_command;
 
 /// The M1 modality.
 #[derive(Clone, Debug)]
 pub struct M1 {
-    orb: OrbitalSim,
+    orb: OrbitalRobot,
     facility: FixedFacility,
     spacecraft: SpacecraftState,
-    config: HlsConfig,
+    validator: Validator,
     cmd: FacilityCommand,
 }
 
@@ -29,13 +28,14 @@ impl M1 {
     /// An M1 HLS of the floating `orbital` robot on the fixed-base `ogfm`, with the F/T wrench
     /// measured at `ee_frame` (a frame of both models).
     pub fn new(orbital: &Model, ogfm: &Model, ee_frame: &str, config: HlsConfig) -> Result<Self> {
+        config.check()?;
         let facility = FixedFacility::new(ogfm, orbital, ee_frame, "the M1 facility (OGFM)")?;
-        let orb = OrbitalSim::new(orbital, ogfm, ee_frame)?;
+        let orb = orbital_robot(orbital, ogfm, ee_frame)?;
         Ok(Self {
+            validator: config.validator(ogfm, false),
             facility,
             spacecraft: SpacecraftState::default(),
-            config,
-            cmd: FacilityCommand::new(orb.model.nq()),
+            cmd: FacilityCommand::new(orb.nq()),
             orb,
         })
     }
@@ -51,36 +51,45 @@ impl Hls for M1 {
         Method::M1
     }
 
-    fn nq(&self) -> usize {
-        self.facility.model.nq()
-    }
-
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
-        check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.spacecraft = self.orb.reset_from_twist(q, qd, g_b, v_b)?;
-        Ok(())
-    }
-
-    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.facility.model, m, self.config.limit_tolerance, false)?;
-        self.orb.observe_momentum(&self.spacecraft, m.q, m.qd)?;
-        Ok(&self.orb.state)
-    }
-
-    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
-        check_command(self.nq(), c, dt)?;
-        self.observe(m)?;
-        self.orb.accelerations(m.qd, c, &m.f_e);
-        self.facility
-            .torques(&self.orb, m, self.cmd.tau.as_mut_slice());
-        self.cmd.check_finite()?;
-        let w_b = self.orb.base_wrench(c);
-        integrate_momentum_map(&mut self.spacecraft, &self.orb.lp.v_b, &w_b, dt);
-        self.orb.invalidate();
-        Ok(&self.cmd)
+    fn validator(&self) -> &Validator {
+        &self.validator
     }
 
     fn state(&self) -> &OrbitalState {
-        &self.orb.state
+        self.orb.state()
+    }
+
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
+        let moving = self
+            .orb
+            .configure(r.q)?
+            .with_base_twist(r.g_b, r.v_b, r.qd)?;
+        self.spacecraft = SpacecraftState {
+            g_b: *r.g_b,
+            momentum_map: moving.lp().momentum_map,
+        };
+        Ok(())
+    }
+
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
+        let (m, sc) = (m.get(), &self.spacecraft);
+        self.orb
+            .configure(m.q)?
+            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?;
+        Ok(self.orb.state())
+    }
+
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
+        let (m, c, sc) = (p.measurement().get(), p.command(), &self.spacecraft);
+        let orb = self
+            .orb
+            .configure(m.q)?
+            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?
+            .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
+        self.facility.torques(&orb, m, self.cmd.tau.as_mut_slice());
+        check_facility_command(&self.cmd)?;
+        let w_b = orb.base_wrench(&c.f_b_hat);
+        integrate_momentum_map(&mut self.spacecraft, &orb.lp().v_b, &w_b, p.dt());
+        Ok(&self.cmd)
     }
 }

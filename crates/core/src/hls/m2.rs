@@ -1,43 +1,40 @@
 //! M2: a vehicle with a wrench (impedance) interface carries the arm (paper Sec. V-B2, Fig. 5).
 //!
 //! The vehicle realizes the spacecraft motion physically; the orbital robot's state is read
-//! from the measured vehicle pose and twist. Two vehicle maps:
-//! - [`VehicleMap::Paper`]: Theorem 2, eq. (14) (total wrench from its proof, NOTES.md), with
+//! from the measured vehicle pose and twist. Two vehicle maps (`docs/method.md`, § Theorem 2
+//! and the general vehicle map):
+//! - [`VehicleMap::Paper`]: Theorem 2, eq. (14) (the total wrench of its proof), with
 //!   `μ = μ̄` measured, and the arm torques of Theorem 1, eq. (11) with i = 2. It keeps `μ`;
 //!   `g_b` follows only when the vehicle-manipulator's connection equals the orbital robot's.
-//! - [`VehicleMap::General`] (our extension, NOTES.md): inverse dynamics of the
-//!   vehicle-manipulator at the orbital robot's model accelerations `(V̇_b*, q̈*)`; keeps
-//!   `g_b`, `V_b` and `q` for any vehicle.
+//! - [`VehicleMap::General`] (our extension): inverse dynamics of the vehicle-manipulator at
+//!   the orbital robot's model accelerations `(V̇_b*, q̈*)`; keeps `g_b`, `V_b` and `q` for any
+//!   vehicle.
 
 use nalgebra::DVector;
 
-use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::hls::orbital::OrbitalSim;
+use crate::hls::facility::VehicleFacility;
 use crate::hls::{
-    check_command, check_measurement, check_reset, stack, FacilityCommand, Hls, HlsConfig,
-    Measurement, Method, ObswCommand, OrbitalState, VehicleMap, VehicleMeasurement,
+    orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
+    HlsConfig, Measurement, Method, ObswCommand, OrbitalRobot, OrbitalState, Validator, VehicleMap,
+    VehicleMeasurement,
 };
-use crate::lp::{
-    connection_times, decouple, set_base_twist, set_locked_velocity, shape_bias, LpData,
-};
-use crate::maps::{general_vehicle_map, theorem1_vehicle, theorem2_total_wrench, vehicle_gravity};
-use crate::model::{FrameId, Model};
-use crate::spatial::{Force, Motion, Se3};
+use crate::lp::{connection_times, decouple, set_base_twist, shape_bias, LpData};
+use crate::maps::{theorem1_vehicle, theorem2_total_wrench, vehicle_gravity};
+use crate::model::Model;
+use crate::orbital::{Configured, Moving};
+use crate::spatial::Force;
+use crate::validate::check_facility_command;
 
 /// The M2 modality.
 #[derive(Clone, Debug)]
 pub struct M2 {
-    orb: OrbitalSim,
-    vm: Model,
-    vm_data: Data,
-    vm_lp: LpData,
-    vm_ee: FrameId,
-    config: HlsConfig,
+    orb: OrbitalRobot,
+    facility: VehicleFacility,
+    paper: PaperMap,
+    map: VehicleMap,
+    validator: Validator,
     cmd: FacilityCommand,
-    v_full: DVector<f64>,
-    a_full: DVector<f64>,
-    gravity: DVector<f64>,
 }
 
 impl M2 {
@@ -45,87 +42,80 @@ impl M2 {
     /// with its own inertia, carrying the arm), the F/T wrench at `ee_frame`; the map is
     /// `config.vehicle_map`.
     pub fn new(orbital: &Model, vm: &Model, ee_frame: &str, config: HlsConfig) -> Result<Self> {
-        if !vm.is_floating() {
-            return Err(Error::NeedsFloatingBase(
-                "the M2 facility (vehicle-manipulator)",
-            ));
+        config.check()?;
+        let facility = VehicleFacility::new(vm, ee_frame, "the M2 facility (vehicle-manipulator)")?;
+        let mut orb = orbital_robot(orbital, vm, ee_frame)?;
+        if config.vehicle_map == VehicleMap::Paper {
+            orb = orb.with_locked_inertia_derivative();
         }
-        let mut orb = OrbitalSim::new(orbital, vm, ee_frame)?;
-        orb.needs_dm_b = config.vehicle_map == VehicleMap::Paper;
         Ok(Self {
-            vm_ee: vm.frame_id(ee_frame)?,
-            vm_data: Data::new(vm),
-            vm_lp: LpData::new(vm)?,
-            v_full: DVector::zeros(vm.nv()),
-            a_full: DVector::zeros(vm.nv()),
-            gravity: DVector::zeros(vm.nv()),
-            vm: vm.clone(),
-            config,
-            cmd: FacilityCommand::new(orb.model.nq()),
+            paper: PaperMap {
+                vm_lp: LpData::new(vm)?,
+                gravity: DVector::zeros(vm.nv()),
+            },
+            validator: config.validator(vm, true),
+            map: config.vehicle_map,
+            cmd: FacilityCommand::new(orb.nq()),
+            facility,
             orb,
         })
     }
+}
 
-    /// The orbital base state from the measured vehicle (see the module doc).
-    fn set_orbital_base(&mut self, q: &[f64], qd: &[f64], v: &VehicleMeasurement) -> Result<()> {
-        match self.config.vehicle_map {
-            VehicleMap::General => set_base_twist(&mut self.orb.lp, &v.pose, &v.twist, qd),
-            VehicleMap::Paper => {
-                decouple(
-                    &self.vm,
-                    &mut self.vm_data,
-                    &mut self.vm_lp,
-                    q,
-                    Some(qd),
-                    self.vm_ee,
-                )?;
-                let mu_bar = v.twist + connection_times(&self.vm_lp, qd);
-                set_locked_velocity(&mut self.orb.lp, &v.pose, &mu_bar, qd);
-            }
+/// The orbital base state from the measured vehicle (see the module doc).
+fn set_orbital_base<'a>(
+    orb: Configured<'a>,
+    facility: &mut VehicleFacility,
+    vm_lp: &mut LpData,
+    map: VehicleMap,
+    m: &Measurement,
+    v: &VehicleMeasurement,
+) -> Result<Moving<'a>> {
+    match map {
+        VehicleMap::General => orb.with_base_twist(&v.pose, &v.twist, m.qd),
+        VehicleMap::Paper => {
+            let f = facility;
+            decouple(&f.model, &mut f.data, vm_lp, m.q, Some(m.qd), f.ee)?;
+            let mu_bar = v.twist + connection_times(vm_lp, m.qd);
+            orb.with_locked_velocity(&v.pose, &mu_bar, m.qd)
         }
-        Ok(())
     }
+}
 
-    fn paper_map(
+/// The vehicle-manipulator's own decoupling and gravity, for the paper's map.
+#[derive(Clone, Debug)]
+struct PaperMap {
+    vm_lp: LpData,
+    gravity: DVector<f64>,
+}
+
+impl PaperMap {
+    /// Theorem 2 (eq. 14) for the vehicle wrench and Theorem 1 (eq. 11, i = 2) for the arm,
+    /// into `cmd`, after `set_orbital_base` decoupled the vehicle-manipulator at `m`.
+    fn command(
         &mut self,
+        f: &mut VehicleFacility,
+        orb_lp: &LpData,
         m: &Measurement,
         c: &ObswCommand,
         v: &VehicleMeasurement,
+        cmd: &mut FacilityCommand,
     ) -> Result<()> {
         set_base_twist(&mut self.vm_lp, &v.pose, &v.twist, m.qd);
-        shape_bias(&self.vm, &mut self.vm_data, &mut self.vm_lp, m.qd);
-        let f_bar = theorem2_total_wrench(&self.orb.lp, &self.vm_lp, m.qd, &c.f_b_hat, &m.f_e);
-        vehicle_gravity(&self.vm, &mut self.vm_data, &v.pose, m.q)?;
-        self.gravity.copy_from(&self.vm_data.tau);
-        self.cmd.vehicle_wrench = f_bar + Force::from_slice(&self.gravity.as_slice()[..6]);
-        let qdd = self.orb.lp.qdd.as_slice();
+        shape_bias(&f.model, &mut f.data, &mut self.vm_lp, m.qd);
+        let f_bar = theorem2_total_wrench(orb_lp, &self.vm_lp, m.qd, &c.f_b_hat, &m.f_e);
+        vehicle_gravity(&f.model, &mut f.data, &v.pose, m.q)?;
+        self.gravity.copy_from(&f.data.tau);
+        cmd.vehicle_wrench = f_bar + Force::from_slice(&self.gravity.as_slice()[..6]);
         theorem1_vehicle(
             &self.vm_lp,
             self.gravity.as_slice(),
-            qdd,
+            orb_lp.qdd.as_slice(),
             &f_bar,
             &m.f_e,
-            self.cmd.tau.as_mut_slice(),
+            cmd.tau.as_mut_slice(),
         );
         Ok(())
-    }
-
-    fn general_map(&mut self, m: &Measurement, v: &VehicleMeasurement) -> Result<()> {
-        let lp = &self.orb.lp;
-        stack(&mut self.v_full, &v.twist, m.qd);
-        stack(&mut self.a_full, &lp.vdot_b, lp.qdd.as_slice());
-        general_vehicle_map(
-            &self.vm,
-            &mut self.vm_data,
-            &v.pose,
-            m.q,
-            self.v_full.as_slice(),
-            self.a_full.as_slice(),
-            &m.f_e,
-            self.vm_ee,
-            &mut self.cmd.vehicle_wrench,
-            self.cmd.tau.as_mut_slice(),
-        )
     }
 }
 
@@ -134,44 +124,61 @@ impl Hls for M2 {
         Method::M2
     }
 
-    fn nq(&self) -> usize {
-        self.vm.nq()
-    }
-
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
-        check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.orb.reset_from_twist(q, qd, g_b, v_b)?;
-        Ok(())
-    }
-
-    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.vm, m, self.config.limit_tolerance, true)?;
-        let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
-        if self.orb.decouple_at(m.q, m.qd, m.vehicle.as_ref())? {
-            if let Err(e) = self.set_orbital_base(m.q, m.qd, &v) {
-                self.orb.invalidate();
-                return Err(e);
-            }
-            self.orb.snapshot(&v.pose, m.q, m.qd);
-        }
-        Ok(&self.orb.state)
-    }
-
-    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
-        check_command(self.nq(), c, dt)?;
-        self.observe(m)?;
-        let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
-        self.orb.accelerations(m.qd, c, &m.f_e);
-        match self.config.vehicle_map {
-            VehicleMap::Paper => self.paper_map(m, c, &v)?,
-            VehicleMap::General => self.general_map(m, &v)?,
-        }
-        self.cmd.check_finite()?;
-        self.orb.invalidate();
-        Ok(&self.cmd)
+    fn validator(&self) -> &Validator {
+        &self.validator
     }
 
     fn state(&self) -> &OrbitalState {
-        &self.orb.state
+        self.orb.state()
+    }
+
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
+        self.orb
+            .configure(r.q)?
+            .with_base_twist(r.g_b, r.v_b, r.qd)?;
+        Ok(())
+    }
+
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
+        let m = m.get();
+        let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
+        let orb = self.orb.configure(m.q)?;
+        set_orbital_base(
+            orb,
+            &mut self.facility,
+            &mut self.paper.vm_lp,
+            self.map,
+            m,
+            &v,
+        )?;
+        Ok(self.orb.state())
+    }
+
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
+        let (m, c) = (p.measurement().get(), p.command());
+        let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
+        let orb = self.orb.configure(m.q)?;
+        let vm_lp = &mut self.paper.vm_lp;
+        let orb = set_orbital_base(orb, &mut self.facility, vm_lp, self.map, m, &v)?
+            .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
+        let lp = orb.lp();
+        match self.map {
+            VehicleMap::Paper => {
+                let f = &mut self.facility;
+                self.paper.command(f, lp, m, c, &v, &mut self.cmd)?;
+            }
+            VehicleMap::General => {
+                self.facility.inverse_dynamics(
+                    m,
+                    &v,
+                    &lp.vdot_b,
+                    lp.qdd.as_slice(),
+                    &mut self.cmd.vehicle_wrench,
+                    self.cmd.tau.as_mut_slice(),
+                )?;
+            }
+        }
+        check_facility_command(&self.cmd)?;
+        Ok(&self.cmd)
     }
 }

@@ -6,55 +6,41 @@
 //! Theorem 1 (eq. 11, i = 2) in its inverse-dynamics form: the bottom rows of the
 //! vehicle-manipulator's inverse dynamics at the measured vehicle motion and the orbital
 //! robot's accelerations, minus `J̄ᵀ F_e`. With identical arms this is the paper's
-//! `τ_2 = −τ_2d + τ̂`.
+//! `τ_2 = −τ_2d + τ̂` (`docs/method.md`, § Modalities and baselines).
 
-use nalgebra::DVector;
-
-use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::hls::orbital::OrbitalSim;
+use crate::hls::facility::VehicleFacility;
 use crate::hls::{
-    check_command, check_measurement, check_reset, stack, FacilityCommand, Hls, HlsConfig,
-    Measurement, Method, ObswCommand, OrbitalState,
+    orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
+    HlsConfig, Method, OrbitalRobot, OrbitalState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
-use crate::maps::general_vehicle_map;
-use crate::model::{FrameId, Model};
-use crate::spatial::{Force, Motion, Se3};
+use crate::model::Model;
+use crate::spatial::Force;
+use crate::validate::check_facility_command;
 
 /// The M3 modality.
 #[derive(Clone, Debug)]
 pub struct M3 {
-    orb: OrbitalSim,
-    vm: Model,
-    vm_data: Data,
-    vm_ee: FrameId,
+    orb: OrbitalRobot,
+    facility: VehicleFacility,
     spacecraft: SpacecraftState,
-    config: HlsConfig,
+    validator: Validator,
     cmd: FacilityCommand,
-    v_full: DVector<f64>,
-    a_full: DVector<f64>,
 }
 
 impl M3 {
     /// An M3 HLS of `orbital` on the vehicle-manipulator `vm` (a floating model whose root is
     /// the vehicle flange `{B}` carrying the arm), with the F/T wrench at `ee_frame`.
     pub fn new(orbital: &Model, vm: &Model, ee_frame: &str, config: HlsConfig) -> Result<Self> {
-        if !vm.is_floating() {
-            return Err(Error::NeedsFloatingBase(
-                "the M3 facility (vehicle-manipulator)",
-            ));
-        }
-        let orb = OrbitalSim::new(orbital, vm, ee_frame)?;
+        config.check()?;
+        let facility = VehicleFacility::new(vm, ee_frame, "the M3 facility (vehicle-manipulator)")?;
+        let orb = orbital_robot(orbital, vm, ee_frame)?;
         Ok(Self {
-            vm_ee: vm.frame_id(ee_frame)?,
-            vm_data: Data::new(vm),
-            v_full: DVector::zeros(vm.nv()),
-            a_full: DVector::zeros(vm.nv()),
-            vm: vm.clone(),
+            validator: config.validator(vm, true),
+            facility,
             spacecraft: SpacecraftState::default(),
-            config,
-            cmd: FacilityCommand::new(orb.model.nq()),
+            cmd: FacilityCommand::new(orb.nq()),
             orb,
         })
     }
@@ -70,57 +56,61 @@ impl Hls for M3 {
         Method::M3
     }
 
-    fn nq(&self) -> usize {
-        self.vm.nq()
+    fn validator(&self) -> &Validator {
+        &self.validator
     }
 
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
-        check_reset(self.nq(), q, qd, g_b, v_b)?;
-        self.spacecraft = self.orb.reset_from_twist(q, qd, g_b, v_b)?;
-        self.cmd.vehicle_pose = *g_b;
-        self.cmd.vehicle_twist = *v_b;
+    fn state(&self) -> &OrbitalState {
+        self.orb.state()
+    }
+
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
+        let moving = self
+            .orb
+            .configure(r.q)?
+            .with_base_twist(r.g_b, r.v_b, r.qd)?;
+        self.spacecraft = SpacecraftState {
+            g_b: *r.g_b,
+            momentum_map: moving.lp().momentum_map,
+        };
+        self.cmd.vehicle_pose = *r.g_b;
+        self.cmd.vehicle_twist = *r.v_b;
         Ok(())
     }
 
-    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
-        check_measurement(&self.vm, m, self.config.limit_tolerance, true)?;
-        self.orb.observe_momentum(&self.spacecraft, m.q, m.qd)?;
-        Ok(&self.orb.state)
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
+        let (m, sc) = (m.get(), &self.spacecraft);
+        self.orb
+            .configure(m.q)?
+            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?;
+        Ok(self.orb.state())
     }
 
-    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
-        check_command(self.nq(), c, dt)?;
-        self.observe(m)?;
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
+        let (m, c, dt) = (p.measurement().get(), p.command(), p.dt());
         let vehicle = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
-        self.orb.accelerations(m.qd, c, &m.f_e);
-        let lp = &self.orb.lp;
-        stack(&mut self.v_full, &vehicle.twist, m.qd);
-        stack(&mut self.a_full, &lp.vdot_b, lp.qdd.as_slice());
+        let sc = &self.spacecraft;
+        let orb = self
+            .orb
+            .configure(m.q)?
+            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?
+            .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
+        let lp = orb.lp();
         let mut unused = Force::zero();
-        general_vehicle_map(
-            &self.vm,
-            &mut self.vm_data,
-            &vehicle.pose,
-            m.q,
-            self.v_full.as_slice(),
-            self.a_full.as_slice(),
-            &m.f_e,
-            self.vm_ee,
+        self.facility.inverse_dynamics(
+            m,
+            &vehicle,
+            &lp.vdot_b,
+            lp.qdd.as_slice(),
             &mut unused,
             self.cmd.tau.as_mut_slice(),
         )?;
         let mut next = self.spacecraft;
-        let w_b = self.orb.base_wrench(c);
-        integrate_momentum_map(&mut next, &lp.v_b, &w_b, dt);
+        integrate_momentum_map(&mut next, &lp.v_b, &orb.base_wrench(&c.f_b_hat), dt);
         self.cmd.vehicle_pose = next.g_b;
         self.cmd.vehicle_twist = lp.v_b + lp.vdot_b * dt;
-        self.cmd.check_finite()?;
+        check_facility_command(&self.cmd)?;
         self.spacecraft = next;
-        self.orb.invalidate();
         Ok(&self.cmd)
-    }
-
-    fn state(&self) -> &OrbitalState {
-        &self.orb.state
     }
 }

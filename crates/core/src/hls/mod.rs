@@ -4,33 +4,44 @@
 //! Each control period the user calls [`Hls::observe`] with the measurements to get the
 //! orbital robot's state for the OBSW, then [`Hls::step`] with the measurements and the OBSW
 //! command `(F̂_b, τ̂)`: it returns the facility command for the period starting now and
-//! advances the simulated spacecraft by `dt`. Inputs are checked first; on an error the HLS
-//! state is left as it was. A returned command is always finite.
+//! advances the simulated spacecraft by `dt`. The trait's provided methods check every input
+//! first ([`Validator`]) and only then call the modality's own step with the checked inputs, so
+//! no modality can skip a check; on an error the HLS state is left as it was. A returned
+//! command is always finite.
 //!
 //! - [`M1`]: fixed-base OGFM; spacecraft integrated in software from (5) and (8).
 //! - [`M2`]: vehicle with a wrench interface; Theorem 2 (paper) or the general map.
 //! - [`M3`]: position-controlled vehicle; (9), (8) integrated to give its set-points.
-//! - [`Baseline`] P0 and P1: the Hamel-form baselines of Sec. VI.
+//! - [`Baseline`] P0 and P1: the Hamel-form baselines of Sec. VI, on a fixed-base arm or (P1)
+//!   on a position-controlled vehicle.
 //!
-//! The orbital robot is simulated in free fall: its model's gravity is ignored.
+//! The orbital robot is simulated in free fall ([`OrbitalRobot`]): its model's gravity is
+//! ignored.
 
 mod baselines;
+mod checked;
 mod facility;
+mod low_pass;
 mod m1;
 mod m2;
 mod m3;
-mod orbital;
 
 pub use baselines::{Baseline, BaselineKind};
+pub use checked::{CheckedMeasurement, CheckedPeriod, CheckedReset};
+pub use low_pass::LowPass;
 pub use m1::M1;
 pub use m2::M2;
 pub use m3::M3;
 
+pub use crate::orbital::{OrbitalRobot, OrbitalState};
+pub use crate::validate::Validator;
+
 use nalgebra::DVector;
 
-use crate::error::{check_finite, check_len, Error, Result};
+use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Se3};
+use crate::validate::check_facility_command;
 
 /// The HLS modality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -91,6 +102,32 @@ pub struct HlsConfig {
     pub vehicle_map: VehicleMap,
 }
 
+impl HlsConfig {
+    /// Checks every parameter.
+    pub fn check(&self) -> Result<()> {
+        if !(self.limit_tolerance.is_finite() && self.limit_tolerance >= 0.0) {
+            return Err(Error::OutOfRange {
+                what: "limit_tolerance",
+                value: self.limit_tolerance,
+                reason: "must be finite and non-negative",
+            });
+        }
+        if !(self.p1_cutoff_hz.is_finite() && self.p1_cutoff_hz > 0.0) {
+            return Err(Error::OutOfRange {
+                what: "p1_cutoff_hz",
+                value: self.p1_cutoff_hz,
+                reason: "must be positive",
+            });
+        }
+        Ok(())
+    }
+
+    /// The input checks of an HLS on `facility` with these parameters.
+    fn validator(&self, facility: &Model, needs_vehicle: bool) -> Validator {
+        Validator::new(facility, self.limit_tolerance, needs_vehicle)
+    }
+}
+
 impl Default for HlsConfig {
     fn default() -> Self {
         Self {
@@ -146,7 +183,8 @@ pub struct FacilityCommand {
 }
 
 impl FacilityCommand {
-    fn new(n: usize) -> Self {
+    /// A zero command for `n` joints.
+    pub fn new(n: usize) -> Self {
         Self {
             tau: DVector::zeros(n),
             vehicle_wrench: Force::zero(),
@@ -154,65 +192,84 @@ impl FacilityCommand {
             vehicle_twist: Motion::zero(),
         }
     }
-    fn check_finite(&self) -> Result<()> {
-        check_finite("facility command tau", self.tau.as_slice())?;
-        if !(self.vehicle_wrench.is_finite()
-            && self.vehicle_pose.is_finite()
-            && self.vehicle_twist.is_finite())
-        {
-            return Err(Error::NonFinite {
-                what: "facility vehicle command",
-                index: 0,
-            });
-        }
-        Ok(())
-    }
-}
-
-/// The orbital robot's state, as the OBSW sees it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct OrbitalState {
-    /// Spacecraft pose `g_b`.
-    pub g_b: Se3,
-    /// Spacecraft body twist `V_b`.
-    pub v_b: Motion,
-    /// Locked velocity `μ`.
-    pub mu: Motion,
-    /// Momentum map `𝒥` (inertial frame).
-    pub momentum_map: Force,
-    /// Joint positions.
-    pub q: DVector<f64>,
-    /// Joint velocities.
-    pub qd: DVector<f64>,
-}
-
-impl OrbitalState {
-    fn new(n: usize) -> Self {
-        Self {
-            g_b: Se3::identity(),
-            v_b: Motion::zero(),
-            mu: Motion::zero(),
-            momentum_map: Force::zero(),
-            q: DVector::zeros(n),
-            qd: DVector::zeros(n),
-        }
-    }
 }
 
 /// The interface every modality shares.
+///
+/// A modality implements the `*_checked` methods, which receive inputs that its
+/// [`Validator`] has passed; callers use the provided [`Hls::reset`], [`Hls::observe`] and
+/// [`Hls::step`], which run the checks first. The checked inputs can only be made by those
+/// provided methods, so a modality's own step never sees an unchecked input.
 pub trait Hls {
     /// The modality.
     fn method(&self) -> Method;
-    /// Number of arm joints.
-    fn nq(&self) -> usize;
-    /// Sets the orbital robot's state (Assumption 1: both systems start identical).
-    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()>;
-    /// The orbital robot's state at these measurements, for the OBSW (does not advance).
-    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState>;
-    /// The facility command for the period starting now; then advances the spacecraft by `dt`.
-    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand>;
+    /// The input checks of this modality's facility.
+    fn validator(&self) -> &Validator;
     /// The state of the last observation (or reset).
     fn state(&self) -> &OrbitalState;
+    /// [`Hls::reset`] on checked inputs.
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()>;
+    /// [`Hls::observe`] on a checked measurement.
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState>;
+    /// [`Hls::step`] on checked inputs.
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand>;
+
+    /// Number of arm joints.
+    fn nq(&self) -> usize {
+        self.validator().nq()
+    }
+    /// Sets the orbital robot's state (Assumption 1: both systems start identical), after
+    /// checking the lengths and finiteness of the inputs.
+    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
+        self.validator().initial_state(q, qd, g_b, v_b)?;
+        self.reset_checked(CheckedReset::new(q, qd, g_b, v_b))
+    }
+    /// The orbital robot's state at these measurements, for the OBSW (does not advance),
+    /// after checking the measurement.
+    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
+        self.validator().measurement(m)?;
+        self.observe_checked(CheckedMeasurement::new(m))
+    }
+    /// The facility command for the period starting now; then advances the spacecraft by
+    /// `dt`. Checks the OBSW command, `dt` and the measurement first, and the command it
+    /// returns (always finite).
+    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
+        self.validator().command(c, dt)?;
+        self.validator().measurement(m)?;
+        let cmd = self.step_checked(CheckedPeriod::new(m, c, dt))?;
+        check_facility_command(cmd)?;
+        Ok(cmd)
+    }
+}
+
+impl<H: Hls + ?Sized> Hls for Box<H> {
+    fn method(&self) -> Method {
+        (**self).method()
+    }
+    fn validator(&self) -> &Validator {
+        (**self).validator()
+    }
+    fn state(&self) -> &OrbitalState {
+        (**self).state()
+    }
+    fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
+        (**self).reset_checked(r)
+    }
+    fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
+        (**self).observe_checked(m)
+    }
+    fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
+        (**self).step_checked(p)
+    }
+    fn reset(&mut self, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
+        (**self).reset(q, qd, g_b, v_b)
+    }
+    fn observe(&mut self, m: &Measurement) -> Result<&OrbitalState> {
+        (**self).observe(m)
+    }
+    fn step(&mut self, m: &Measurement, c: &ObswCommand, dt: f64) -> Result<&FacilityCommand> {
+        (**self).step(m, c, dt)
+    }
 }
 
 /// `x = [base; joints]`, the generalized vector of a floating model.
@@ -221,70 +278,17 @@ fn stack(x: &mut DVector<f64>, base: &Motion, joints: &[f64]) {
     x.as_mut_slice()[6..].copy_from_slice(joints);
 }
 
-/// Checks one period's inputs against the facility's model (lengths, finiteness, joint limits).
-fn check_measurement(model: &Model, m: &Measurement, tol: f64, needs_vehicle: bool) -> Result<()> {
-    let n = model.nq();
-    check_len("q", m.q, n)?;
-    check_len("qd", m.qd, n)?;
-    check_finite("q", m.q)?;
-    check_finite("qd", m.qd)?;
-    if !m.f_e.is_finite() {
-        return Err(Error::NonFinite {
-            what: "f_e",
-            index: 0,
-        });
+/// The orbital robot of an HLS on `facility`, after checking that both have the same joints
+/// and name the frame `ee_frame`.
+fn orbital_robot(orbital: &Model, facility: &Model, ee_frame: &str) -> Result<OrbitalRobot> {
+    if !orbital.is_floating() {
+        return Err(Error::NeedsFloatingBase("the orbital robot model"));
     }
-    for (i, (&q, l)) in m.q.iter().zip(&model.limits).enumerate() {
-        if q < l.lower - tol || q > l.upper + tol {
-            return Err(Error::JointLimit {
-                index: i,
-                value: q,
-                lower: l.lower,
-                upper: l.upper,
-            });
-        }
+    if orbital.nq() != facility.nq() {
+        return Err(Error::ModelMismatch(
+            "the orbital robot and the facility arm have different joint counts",
+        ));
     }
-    match (&m.vehicle, needs_vehicle) {
-        (None, true) => Err(Error::Missing("vehicle pose and twist")),
-        (Some(v), _) if !(v.pose.is_finite() && v.twist.is_finite()) => Err(Error::NonFinite {
-            what: "vehicle pose/twist",
-            index: 0,
-        }),
-        _ => Ok(()),
-    }
-}
-
-/// Checks the OBSW command and the time step.
-fn check_command(n: usize, c: &ObswCommand, dt: f64) -> Result<()> {
-    check_len("tau_hat", c.tau_hat, n)?;
-    check_finite("tau_hat", c.tau_hat)?;
-    if !c.f_b_hat.is_finite() {
-        return Err(Error::NonFinite {
-            what: "f_b_hat",
-            index: 0,
-        });
-    }
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(Error::OutOfRange {
-            what: "dt",
-            value: dt,
-            reason: "the time step must be positive and finite",
-        });
-    }
-    Ok(())
-}
-
-/// Checks the initial state given to `reset`.
-fn check_reset(n: usize, q: &[f64], qd: &[f64], g_b: &Se3, v_b: &Motion) -> Result<()> {
-    check_len("q", q, n)?;
-    check_len("qd", qd, n)?;
-    check_finite("q", q)?;
-    check_finite("qd", qd)?;
-    if !(g_b.is_finite() && v_b.is_finite()) {
-        return Err(Error::NonFinite {
-            what: "base pose/twist",
-            index: 0,
-        });
-    }
-    Ok(())
+    facility.frame_id(ee_frame)?;
+    OrbitalRobot::new(orbital, ee_frame)
 }

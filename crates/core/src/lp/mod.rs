@@ -37,10 +37,11 @@ use crate::algorithms::jacobian::jacobian_from_poses;
 use crate::algorithms::kinematics::poses;
 use crate::algorithms::momentum::locked_inertia_derivative_after_composites;
 use crate::data::Data;
-use crate::error::{check_len, Error, Result};
+use crate::error::{Error, Result};
 use crate::lp::locked_inertia_solve::LockedInertiaSolve;
 use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Mat6, Motion};
+use crate::validate::check_len;
 
 /// Every Lagrange-Poincaré quantity of one floating-base model, preallocated.
 #[derive(Clone, Debug)]

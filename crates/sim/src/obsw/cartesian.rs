@@ -97,7 +97,7 @@ pub(crate) fn add_posture(
 ) {
     let (k, d) = posture.gains();
     for i in 0..scratch.len() {
-        let l = kin.lp.lambda_q[(i, i)];
+        let l = kin.lambda_q()[(i, i)];
         scratch[i] = l * (k * (q_ref[i] - s.q[i]) - d * s.qd[i]);
     }
     kin.project_null(which, scratch);
@@ -156,7 +156,7 @@ pub(crate) fn start_kinematics(
     g_b0: &Se3,
 ) -> orbhls_core::Result<(EeKinematics, Se3)> {
     let mut kin = EeKinematics::new(orbital, ee_frame)?;
-    orbhls_core::algorithms::forward_kinematics(&kin.model, &mut kin.data, q0)?;
+    kin.update_at(q0)?;
     let g_e0 = kin.ee_pose(g_b0);
     Ok((kin, g_e0))
 }

@@ -53,7 +53,7 @@ impl FullyActuated {
         let e = log_se3(&s.g_b.inv_compose(&self.g_b_ref));
         let (k, d) = self.base.gains();
         let a: Motion = e * k - s.v_b * d;
-        Force::from_vec6(&(self.kin.lp.m_b * a.to_vec6()))
+        Force::from_vec6(&(self.kin.m_b() * a.to_vec6()))
     }
 }
 

@@ -2,12 +2,9 @@
 //! with preallocated buffers (no allocation per command).
 
 use nalgebra::DMatrix;
-use orbhls_core::algorithms::frame_pose;
-use orbhls_core::hls::OrbitalState;
 use orbhls_core::linalg::{cholesky_in_place, cholesky_solve_in_place};
-use orbhls_core::lp::{decouple, LpData};
-use orbhls_core::spatial::{Mat6, Vec3, Vec6};
-use orbhls_core::{Data, Error, Force, FrameId, Model, Motion, Se3};
+use orbhls_core::spatial::{Mat6, Vec6};
+use orbhls_core::{Error, Force, Model, Motion, OrbitalRobot, OrbitalState, Se3};
 
 /// Which Jacobian maps a task wrench to joint torques.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,17 +15,19 @@ pub enum TaskJacobian {
     Manipulator,
 }
 
-/// The orbital robot's end-effector quantities at the current joints.
+/// The orbital robot's end-effector quantities at the joints of the last
+/// [`update`](Self::update), copied out of its [`OrbitalRobot`] so that they stay readable
+/// between updates.
 #[derive(Clone, Debug)]
 pub struct EeKinematics {
-    /// The orbital model (no gravity).
-    pub model: Model,
-    /// Its workspace.
-    pub data: Data,
-    /// Its Lagrange-Poincaré decoupling at the last [`update`](Self::update).
-    pub lp: LpData,
-    /// The end-effector frame.
-    pub ee: FrameId,
+    robot: OrbitalRobot,
+    /// Pose of the end-effector in `{B}`.
+    ee_in_base: Se3,
+    m_b: Mat6,
+    j_b: Mat6,
+    j: DMatrix<f64>,
+    j_g: DMatrix<f64>,
+    lambda_q: DMatrix<f64>,
     lam: DMatrix<f64>,
     x: DMatrix<f64>,
 }
@@ -36,43 +35,61 @@ pub struct EeKinematics {
 impl EeKinematics {
     /// Buffers for the floating `orbital` model with the end-effector `ee_frame`.
     pub fn new(orbital: &Model, ee_frame: &str) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
-        let n = model.nq();
+        let robot = OrbitalRobot::new(orbital, ee_frame)?;
+        let n = robot.nq();
         Ok(Self {
-            ee: model.frame_id(ee_frame)?,
-            data: Data::new(&model),
-            lp: LpData::new(&model)?,
+            robot,
+            ee_in_base: Se3::identity(),
+            m_b: Mat6::identity(),
+            j_b: Mat6::zeros(),
+            j: DMatrix::zeros(6, n),
+            j_g: DMatrix::zeros(6, n),
+            lambda_q: DMatrix::zeros(n, n),
             lam: DMatrix::zeros(n, n),
             x: DMatrix::zeros(n, 6),
-            model,
         })
     }
 
     /// Decouples at the state's joints and factors the reduced inertia `Λ_q`.
     pub fn update(&mut self, s: &OrbitalState) -> orbhls_core::Result<()> {
-        decouple(
-            &self.model,
-            &mut self.data,
-            &mut self.lp,
-            s.q.as_slice(),
-            None,
-            self.ee,
-        )?;
-        self.lam.copy_from(&self.lp.lambda_q);
+        self.update_at(s.q.as_slice())
+    }
+
+    /// As [`EeKinematics::update`], at the joint positions `q`.
+    pub fn update_at(&mut self, q: &[f64]) -> orbhls_core::Result<()> {
+        let c = self.robot.configure(q)?.with_jacobians();
+        let lp = c.lp();
+        self.ee_in_base = c.ee_pose();
+        self.m_b = lp.m_b;
+        self.j_b = lp.j_b;
+        self.j.copy_from(&lp.j);
+        self.j_g.copy_from(&lp.j_g);
+        self.lambda_q.copy_from(&lp.lambda_q);
+        self.lam.copy_from(&lp.lambda_q);
         cholesky_in_place(&mut self.lam, "reduced inertia")
+    }
+
+    /// The locked inertia `M_b` (after `update`).
+    pub fn m_b(&self) -> &Mat6 {
+        &self.m_b
+    }
+
+    /// The reduced inertia `Λ_q` (after `update`).
+    pub fn lambda_q(&self) -> &DMatrix<f64> {
+        &self.lambda_q
     }
 
     /// Pose of the end-effector in the inertial frame (after `update`).
     pub fn ee_pose(&self, g_b: &Se3) -> Se3 {
-        g_b.compose(&frame_pose(&self.model, &self.data, self.ee))
+        g_b.compose(&self.ee_in_base)
     }
 
     /// Body twist of the end-effector, `V_e = J_b V_b + J q̇` (after `update`).
     pub fn ee_twist(&self, s: &OrbitalState) -> Motion {
-        let mut v: Vec6 = self.lp.j_b * s.v_b.to_vec6();
+        let mut v: Vec6 = self.j_b * s.v_b.to_vec6();
         for (c, qd) in s.qd.iter().enumerate() {
             for r in 0..6 {
-                v[r] += self.lp.j[(r, c)] * qd;
+                v[r] += self.j[(r, c)] * qd;
             }
         }
         Motion::from_vec6(&v)
@@ -82,8 +99,8 @@ impl EeKinematics {
     fn task_mobility(&mut self, which: TaskJacobian) -> Mat6 {
         let n = self.lam.nrows();
         let j = match which {
-            TaskJacobian::Generalized => &self.lp.j_g,
-            TaskJacobian::Manipulator => &self.lp.j,
+            TaskJacobian::Generalized => &self.j_g,
+            TaskJacobian::Manipulator => &self.j,
         };
         for c in 0..6 {
             for i in 0..n {
@@ -104,19 +121,18 @@ impl EeKinematics {
     /// `J_g Λ_q⁻¹ J_gᵀ + J_b M_b⁻¹ J_bᵀ`, the end-effector acceleration per unit wrench.
     pub fn free_ee_mobility(&mut self) -> orbhls_core::Result<Mat6> {
         let base = self
-            .lp
             .m_b
             .cholesky()
             .ok_or(Error::NotPositiveDefinite("locked inertia"))?
-            .solve(&self.lp.j_b.transpose());
-        let base = self.lp.j_b * base;
+            .solve(&self.j_b.transpose());
+        let base = self.j_b * base;
         Ok(self.task_mobility(TaskJacobian::Generalized) + (base + base.transpose()) * 0.5)
     }
 
     fn jac(&self, which: TaskJacobian) -> &DMatrix<f64> {
         match which {
-            TaskJacobian::Generalized => &self.lp.j_g,
-            TaskJacobian::Manipulator => &self.lp.j,
+            TaskJacobian::Generalized => &self.j_g,
+            TaskJacobian::Manipulator => &self.j,
         }
     }
 

@@ -2,14 +2,12 @@
 //! the sensors, the OBSW and the HLS.
 
 use orbhls_core::hls::{Baseline, BaselineKind, Hls, HlsConfig, Method, VehicleMap, M1, M2, M3};
-use orbhls_core::lp::{decouple, LpData};
 use orbhls_core::safety::SafetyConfig;
 use orbhls_core::spatial::{Mat3, Vec3};
-use orbhls_core::{Data, Inertia, Model, Motion, Se3};
+use orbhls_core::{Inertia, Model, Motion, OrbitalRobot, Se3};
 
 use crate::contact::{ContactModel, Environment, Profile, Push, Structure};
 use crate::obsw::{CartesianGains, CartesianPd, FullyActuated, JointPd, Obsw, Shaping};
-use crate::p1_vehicle::P1Vehicle;
 use crate::plant::{
     perturbed, AdmittanceVehicle, Arm, FixedBase, Friction, ImpedanceVehicle, ModelErrors, Plant,
     ServoParams,
@@ -133,10 +131,10 @@ pub fn reduced_inertia_diagonal(
     ee: &str,
     q: &[f64],
 ) -> orbhls_core::Result<Vec<f64>> {
-    let model = orbital.clone().with_gravity(Vec3::zeros());
-    let (mut data, mut lp) = (Data::new(&model), LpData::new(&model)?);
-    decouple(&model, &mut data, &mut lp, q, None, model.frame_id(ee)?)?;
-    Ok((0..model.nq()).map(|i| lp.lambda_q[(i, i)]).collect())
+    let mut robot = OrbitalRobot::new(orbital, ee)?;
+    let c = robot.configure(q)?;
+    let lambda_q = &c.lp().lambda_q;
+    Ok((0..lambda_q.nrows()).map(|i| lambda_q[(i, i)]).collect())
 }
 
 /// A fresh OBSW instance (one for the HLS run, one for the reference).
@@ -299,7 +297,7 @@ pub fn hls(s: &Scenario, method: Method) -> orbhls_core::Result<Box<dyn Hls>> {
         Method::M2 => Box::new(M2::new(o, f, ee, cfg)?),
         Method::M3 => Box::new(M3::new(o, f, ee, cfg)?),
         Method::P0 => Box::new(Baseline::new(BaselineKind::P0, o, f, ee, cfg)?),
-        Method::P1 if vehicle => Box::new(P1Vehicle::new(o, f, ee, cfg)?),
+        Method::P1 if vehicle => Box::new(Baseline::on_vehicle(BaselineKind::P1, o, f, ee, cfg)?),
         Method::P1 => Box::new(Baseline::new(BaselineKind::P1, o, f, ee, cfg)?),
     })
 }

@@ -219,7 +219,7 @@ where
     *z = axpy(z, &sum_z, dt / 6.0);
 }
 
-/// Distance between two poses: `|log(a⁻¹ b)|` (mixed rad and m, as in NOTES.md).
+/// Distance between two poses: `|log(a⁻¹ b)|` (mixed rad and m, as in `docs/method.md` § Conventions).
 pub fn pose_error(a: &Se3, b: &Se3) -> f64 {
     orbhls::spatial::log_se3(&a.inv_compose(b)).to_vec6().norm()
 }

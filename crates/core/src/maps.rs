@@ -3,9 +3,9 @@
 //! - Theorem 1, fixed-base OGFM (eq. 13): `τ_1 = ID_ogfm(q, q̇, q̈*) − J_1ᵀ F_e`.
 //! - Theorem 1, vehicle-manipulator (eq. 11 with i = 2, through eq. 10):
 //!   `τ_2 = Λ̄_q q̈* + b̄_q + Ā_lᵀ F̄ − τ_2d − J_2ᵀ F_e`.
-//! - Theorem 2 (eq. 14, in the form of its proof, NOTES.md): the total vehicle wrench
+//! - Theorem 2 (eq. 14, in the form of its proof, `docs/method.md` § Theorem 2 in proof form): the total vehicle wrench
 //!   `F̄ = d/dt(M̄_b μ) − ad_{(μ − Ā_l q̇)}ᵀ M̄_b μ − J̄_bᵀ F_e`, `μ̇ = M̂_b⁻¹ (ṗ − Ṁ̂_b μ)`.
-//! - The general vehicle map (our extension, NOTES.md): inverse dynamics of the
+//! - The general vehicle map (our extension, `docs/method.md` § The general vehicle map): inverse dynamics of the
 //!   vehicle-manipulator at the orbital robot's model accelerations,
 //!   `[F̄_cmd; τ_2] = ID_vm(g_b, q, V̄, [V̇_b*; q̈*]) − J̄ᵀ F_e`, which keeps `g_b`, `V_b` and `q`
 //!   for any vehicle and arm.

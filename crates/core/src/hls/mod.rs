@@ -87,7 +87,7 @@ impl Method {
 pub enum VehicleMap {
     /// Theorem 2 of the paper (eq. 14): matches `μ`, and `g_b` only when `Ā_l = Â_l`.
     Paper,
-    /// The general map of NOTES.md (our extension): matches `g_b`, `V_b` and `q` for any vehicle.
+    /// The general map of `docs/method.md` § The general vehicle map (our extension): matches `g_b`, `V_b` and `q` for any vehicle.
     General,
 }
 

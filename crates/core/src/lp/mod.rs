@@ -1,4 +1,4 @@
-//! The Lagrange-Poincaré decoupling of an orbital robot (paper Sec. IV-B, NOTES.md).
+//! The Lagrange-Poincaré decoupling of an orbital robot (paper Sec. IV-B; `docs/method.md` § The decoupled equations).
 //!
 //! With the locked velocity `μ = V_b + A_l q̇` the inertia becomes block-diagonal
 //! `diag(M_b, Λ_q)` (eq. 4), so that the spacecraft motion follows from the Euler-Poincaré

@@ -1,4 +1,4 @@
-//! The orbital robot's model accelerations (NOTES.md, Theorem 1 and the general map):
+//! The orbital robot's model accelerations (`docs/method.md` § Model accelerations; Theorem 1 and the general map):
 //! `q̈* = Λ_q⁻¹ (τ̂ − A_lᵀ F̂_b + J_gᵀ F_e − b_q)` (eq. 7) and
 //! `V̇_b* = M_b⁻¹ (F̂_b + J_bᵀ F_e − M_bq q̈* − c_b)` (eq. 3, first row).
 

@@ -1,4 +1,4 @@
-//! Shape bias `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7; NOTES.md), from the velocity bias
+//! Shape bias `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7; `docs/method.md` § Shape dynamics (7) and reconstruction (8)), from the velocity bias
 //! `c = [c_b; c_q]` of the floating robot (RNEA with zero acceleration, no gravity).
 
 use crate::algorithms::rnea::passes;

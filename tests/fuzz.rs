@@ -295,10 +295,12 @@ proptest! {
         let (orbital, ogfm, vm) = (orbital_lwr4(), lwr4(), orbital_lwr4());
         let effort: Vec<f64> = ogfm.limits.iter().map(|l| l.effort).collect();
         let cfg = HlsConfig::default();
+        // Commands held to the URDF effort limits themselves.
+        let safety = || SafetyConfig { torque_scale: 1.0, ..SafetyConfig::default() };
         let mut sups: Vec<Box<Driver>> = Vec::new();
-        let mut m1 = Supervisor::new(M1::new(&orbital, &ogfm, "tool", cfg).unwrap(), &orbital, &ogfm, "tool", SafetyConfig::default()).unwrap();
-        let mut m2 = Supervisor::new(M2::new(&orbital, &vm, "tool", cfg).unwrap(), &orbital, &vm, "tool", SafetyConfig::default()).unwrap();
-        let mut m3 = Supervisor::new(M3::new(&orbital, &vm, "tool", cfg).unwrap(), &orbital, &vm, "tool", SafetyConfig::default()).unwrap();
+        let mut m1 = Supervisor::new(M1::new(&orbital, &ogfm, "tool", cfg).unwrap(), &orbital, &ogfm, "tool", safety()).unwrap();
+        let mut m2 = Supervisor::new(M2::new(&orbital, &vm, "tool", cfg).unwrap(), &orbital, &vm, "tool", safety()).unwrap();
+        let mut m3 = Supervisor::new(M3::new(&orbital, &vm, "tool", cfg).unwrap(), &orbital, &vm, "tool", safety()).unwrap();
         sups.push(Box::new(move |p, q| supervised(&mut m1, p, q)));
         sups.push(Box::new(move |p, q| supervised(&mut m2, p, q)));
         sups.push(Box::new(move |p, q| supervised(&mut m3, p, q)));

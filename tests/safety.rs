@@ -53,10 +53,20 @@ struct Outcome {
     qd: Vec<f64>,
 }
 
+/// The limits these tests are written for: an inward joint margin, and the torque rate and
+/// momentum-jump limits of a real arm at 1 kHz.
 fn config() -> SafetyConfig {
     SafetyConfig {
         damping: DAMPING.to_vec(),
         position_margin: 0.05,
+        torque_scale: 1.0,
+        torque_rate_limit: 1.0e4,
+        momentum_jump_tol: 1.0,
+        vehicle_speed_limit: 1.0,
+        vehicle_angular_speed_limit: 1.0,
+        vehicle_setpoint_rate_limit: 2.0,
+        vehicle_setpoint_angular_rate_limit: 2.0,
+        max_period: 0.01,
         ..SafetyConfig::default()
     }
 }

@@ -122,7 +122,7 @@ impl Runner {
         let env = build::environment(c);
         let mut plant = build::plant(s).map_err(core_at(0.0))?;
         let inner = build::hls(s, method).map_err(core_at(0.0))?;
-        let mut hls = Supervisor::new(inner, &s.orbital, &s.facility, ee, build::safety_config(c))
+        let mut hls = Supervisor::new(inner, &s.orbital, &s.facility, ee, c.safety.clone())
             .map_err(|e| {
                 SimError::config(s.path.display().to_string(), format!("`safety`: {e}"))
             })?;

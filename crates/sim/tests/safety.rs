@@ -303,6 +303,24 @@ fn config_error(extra: &str, tag: &str) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The `[hls]` and `[safety]` tables are the core's configuration types: one set of defaults
+/// (an omitted table is `Default::default()`), unknown keys refused, and a watchdog shorter
+/// than the control period refused.
+#[test]
+fn hls_and_safety_tables_are_the_core_configuration_types() {
+    let text = std::fs::read_to_string(scenario_path("scenario1_lwr4.toml")).unwrap();
+    let c: ScenarioConfig = toml::from_str(&text).unwrap();
+    assert_eq!(c.safety, orbhls_core::safety::SafetyConfig::default());
+    assert_eq!(c.hls, orbhls_core::hls::HlsConfig::default());
+    let paper: ScenarioConfig =
+        toml::from_str(&format!("{text}\n[hls]\nvehicle_map = \"paper\"\n")).unwrap();
+    assert_eq!(paper.hls.vehicle_map, orbhls_core::hls::VehicleMap::Paper);
+    let err = config_error("[hls]\nvehicle_mapp = \"paper\"\n", "hls-unknown");
+    assert!(err.contains("vehicle_mapp"), "{err}");
+    let err = config_error("[safety]\nmax_period = 0.0005\n", "watchdog");
+    assert!(err.contains("safety.max_period"), "{err}");
+}
+
 #[test]
 fn safety_keys_are_checked() {
     let err = config_error("[safety]\ntorque_limit = 3.0\n", "unknown");

@@ -84,6 +84,11 @@ impl Method {
 
 /// Which vehicle map M2 uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum VehicleMap {
     /// Theorem 2 of the paper (eq. 14): matches `μ`, and `g_b` only when `Ā_l = Â_l`.
     Paper,
@@ -91,8 +96,13 @@ pub enum VehicleMap {
     General,
 }
 
-/// Parameters of an HLS.
+/// Parameters of an HLS (a scenario's `[hls]` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct HlsConfig {
     /// How far a measured joint position may lie outside its limits (rad or m).
     pub limit_tolerance: f64,

@@ -1,8 +1,7 @@
 //! Builds the parts of a run from a checked [`Scenario`]: the true plant, the environment,
 //! the sensors, the OBSW and the HLS.
 
-use orbhls_core::hls::{Baseline, BaselineKind, Hls, HlsConfig, Method, VehicleMap, M1, M2, M3};
-use orbhls_core::safety::SafetyConfig;
+use orbhls_core::hls::{Baseline, BaselineKind, Hls, Method, M1, M2, M3};
 use orbhls_core::spatial::{Mat3, Vec3};
 use orbhls_core::{Inertia, Model, Motion, OrbitalRobot, Se3};
 
@@ -23,27 +22,6 @@ fn v3(x: [f64; 3]) -> Vec3 {
 /// The inertia of a body given by mass, centre of mass and principal inertias.
 pub fn body_inertia(b: &BodyConfig) -> Inertia {
     Inertia::from_com(b.mass, v3(b.com), Mat3::from_diagonal(&v3(b.inertia)))
-}
-
-/// The safety supervisor's configuration from the `[safety]` table (watchdog default: 5 dt).
-pub fn safety_config(c: &ScenarioConfig) -> SafetyConfig {
-    let o = &c.safety;
-    SafetyConfig {
-        position_margin: o.position_margin,
-        velocity_scale: o.velocity_scale,
-        torque_scale: o.torque_scale,
-        torque_rate_limit: o.torque_rate_limit,
-        workspace_min: o.workspace_min,
-        workspace_max: o.workspace_max,
-        vehicle_speed_limit: o.vehicle_speed_limit,
-        vehicle_angular_speed_limit: o.vehicle_angular_speed_limit,
-        vehicle_setpoint_rate_limit: o.vehicle_setpoint_rate_limit,
-        vehicle_setpoint_angular_rate_limit: o.vehicle_setpoint_angular_rate_limit,
-        momentum_jump_tol: o.momentum_jump_tol,
-        max_period: o.max_period.unwrap_or(5.0 * c.dt),
-        damping: o.damping.clone().unwrap_or_default(),
-        vehicle_damping: o.vehicle_damping,
-    }
 }
 
 /// The initial pose and body twist of `{B}`.
@@ -274,23 +252,11 @@ pub fn plant(s: &Scenario) -> orbhls_core::Result<Box<dyn Plant>> {
     })
 }
 
-/// The HLS options.
-pub fn hls_config(c: &ScenarioConfig) -> HlsConfig {
-    HlsConfig {
-        limit_tolerance: c.hls.limit_tolerance,
-        p1_cutoff_hz: c.hls.p1_cutoff_hz,
-        vehicle_map: match c.hls.vehicle_map {
-            VehicleMapConfig::Paper => VehicleMap::Paper,
-            VehicleMapConfig::General => VehicleMap::General,
-        },
-    }
-}
-
 /// The HLS of `method` (checked valid for the scenario by the caller).
 pub fn hls(s: &Scenario, method: Method) -> orbhls_core::Result<Box<dyn Hls>> {
     let c = &s.config;
     let (o, f, ee) = (&s.orbital, &s.facility, c.orbital.ee_frame.as_str());
-    let cfg = hls_config(c);
+    let cfg = c.hls;
     let vehicle = c.facility.kind != FacilityKind::FixedBase;
     Ok(match method {
         Method::M1 => Box::new(M1::new(o, f, ee, cfg)?),

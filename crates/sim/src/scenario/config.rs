@@ -1,6 +1,8 @@
 //! The TOML schema of a scenario: every key, its unit and its default. Unknown keys are
 //! errors (`deny_unknown_fields`).
 
+use orbhls_core::hls::HlsConfig;
+use orbhls_core::safety::SafetyConfig;
 use serde::Deserialize;
 
 /// A scenario file.
@@ -34,9 +36,10 @@ pub struct ScenarioConfig {
     pub orbital: OrbitalConfig,
     /// The facility.
     pub facility: FacilityConfig,
-    /// HLS options.
+    /// HLS options (`orbhls_core::hls::HlsConfig`: `p1_cutoff_hz`, `limit_tolerance`,
+    /// `vehicle_map`).
     #[serde(default)]
-    pub hls: HlsOptions,
+    pub hls: HlsConfig,
     /// Sensors and delays.
     #[serde(default)]
     pub sensors: SensorConfig,
@@ -48,73 +51,13 @@ pub struct ScenarioConfig {
     pub pushes: Vec<PushConfig>,
     /// The OBSW.
     pub obsw: ObswConfig,
-    /// The safety supervisor's limits.
+    /// The safety supervisor's limits (`orbhls_core::safety::SafetyConfig`; joint limits are
+    /// the facility URDF's).
     #[serde(default)]
-    pub safety: SafetyOptions,
+    pub safety: SafetyConfig,
     /// Faults injected into the run (for testing the supervisor).
     #[serde(default, rename = "fault")]
     pub faults: Vec<FaultInjection>,
-}
-
-/// The `[safety]` table: the limits of the safety supervisor around the HLS (see
-/// `orbhls_core::safety::SafetyConfig`); joint limits are the facility URDF's.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SafetyOptions {
-    /// Inward margin on the URDF joint position limits (rad; negative widens; default −0.02,
-    /// the HLS's `limit_tolerance`).
-    pub position_margin: f64,
-    /// Fraction of the URDF velocity limits allowed (default 1).
-    pub velocity_scale: f64,
-    /// Fraction of the URDF effort limits allowed for the HLS's command (default 1.5: the
-    /// simulated plants saturate at the effort limits themselves).
-    pub torque_scale: f64,
-    /// Largest commanded torque rate (N m/s; default 1e5).
-    pub torque_rate_limit: f64,
-    /// Vehicle workspace, lower corner (m, lab frame; default −1000 each).
-    pub workspace_min: [f64; 3],
-    /// Vehicle workspace, upper corner (m, lab frame; default 1000 each).
-    pub workspace_max: [f64; 3],
-    /// Largest vehicle linear speed, measured or commanded (m/s; default 2).
-    pub vehicle_speed_limit: f64,
-    /// Largest vehicle angular speed, measured or commanded (rad/s; default 2).
-    pub vehicle_angular_speed_limit: f64,
-    /// Largest speed of the vehicle pose set-point between two periods (m/s; default 4).
-    pub vehicle_setpoint_rate_limit: f64,
-    /// Largest angular speed of the vehicle pose set-point between two periods, the angle of
-    /// its rotation over `dt` (rad/s; default 4).
-    pub vehicle_setpoint_angular_rate_limit: f64,
-    /// Largest momentum-map jump per period beyond the applied wrench (N s, N m s; 6-vector
-    /// norm; default 5).
-    pub momentum_jump_tol: f64,
-    /// Watchdog on the control period (s; default: 5 dt).
-    pub max_period: Option<f64>,
-    /// Joint damping of the safe hold (N m s/rad per joint; default 5 each).
-    pub damping: Option<Vec<f64>>,
-    /// Damping of a wrench vehicle's safe hold, linear (N s/m) and angular (N m s/rad;
-    /// default [200, 50]).
-    pub vehicle_damping: [f64; 2],
-}
-
-impl Default for SafetyOptions {
-    fn default() -> Self {
-        Self {
-            position_margin: -0.02,
-            velocity_scale: 1.0,
-            torque_scale: 1.5,
-            torque_rate_limit: 1.0e5,
-            workspace_min: [-1.0e3; 3],
-            workspace_max: [1.0e3; 3],
-            vehicle_speed_limit: 2.0,
-            vehicle_angular_speed_limit: 2.0,
-            vehicle_setpoint_rate_limit: 4.0,
-            vehicle_setpoint_angular_rate_limit: 4.0,
-            momentum_jump_tol: 5.0,
-            max_period: None,
-            damping: None,
-            vehicle_damping: [200.0, 50.0],
-        }
-    }
 }
 
 /// What an injected fault does: a corruption of what the runner gives the safety supervisor
@@ -396,38 +339,6 @@ impl Default for BodyConfig {
             inertia: [0.4, 0.5, 0.3],
         }
     }
-}
-
-/// Options of the HLS.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct HlsOptions {
-    /// P1's low-pass cut-off (Hz).
-    pub p1_cutoff_hz: f64,
-    /// Tolerance on measured joint positions outside their limits (rad).
-    pub limit_tolerance: f64,
-    /// M2's vehicle map.
-    pub vehicle_map: VehicleMapConfig,
-}
-
-impl Default for HlsOptions {
-    fn default() -> Self {
-        Self {
-            p1_cutoff_hz: 10.0,
-            limit_tolerance: 0.02,
-            vehicle_map: VehicleMapConfig::General,
-        }
-    }
-}
-
-/// M2's vehicle map.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum VehicleMapConfig {
-    /// Theorem 2 of the paper.
-    Paper,
-    /// The general inverse-dynamics map.
-    General,
 }
 
 /// Sensors and delays.

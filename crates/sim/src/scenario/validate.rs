@@ -130,10 +130,20 @@ pub fn check(file: &str, c: &ScenarioConfig, orbital: &Model, facility: &Model) 
 
 /// The `[safety]` table and the `[[fault]]` injections.
 fn safety_keys(k: &Checker, c: &ScenarioConfig, n: usize) -> Result<()> {
-    if let Some(d) = &c.safety.damping {
-        k.len("safety.damping", d, n)?;
+    if !c.safety.damping.is_empty() {
+        k.len("safety.damping", &c.safety.damping, n)?;
     }
-    build::safety_config(c)
+    if c.dt > c.safety.max_period {
+        return Err(bad(
+            k.file,
+            "safety.max_period",
+            format_args!(
+                "= {} s is shorter than the control period dt = {} s",
+                c.safety.max_period, c.dt
+            ),
+        ));
+    }
+    c.safety
         .check(n)
         .map_err(|e| bad(k.file, "safety", format_args!("is invalid: {e}")))?;
     for (i, f) in c.faults.iter().enumerate() {

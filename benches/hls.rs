@@ -1,7 +1,8 @@
 //! Criterion benchmarks of one control period of each HLS modality on the KUKA LWR-4
 //! (orbital robot `assets/orbital_lwr4.urdf`; fixed-base OGFM `assets/lwr4.urdf`; the
 //! vehicle-manipulator is the same arm on the 105 kg body). One iteration is `observe`
-//! followed by `step`, the whole per-period cost. Run: `cargo bench --bench hls`.
+//! followed by `step`, the whole per-period cost, at joint positions that alternate between
+//! two nearby measurements (so that every period decouples anew, as on a facility). Run: `cargo bench --bench hls`.
 
 use std::hint::black_box;
 
@@ -60,12 +61,14 @@ fn hls_steps(c: &mut Criterion) {
         pose: Se3::identity(),
         twist: Motion::new(Vec3::new(0.01, 0.0, 0.0), Vec3::zeros()),
     };
+    let q_next = [0.2001, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
     let m = Measurement {
         q: &q,
         qd: &qd,
         f_e: Force::new(Vec3::new(1.0, 2.0, 3.0), Vec3::zeros()),
         vehicle: Some(vehicle),
     };
+    let m_next = Measurement { q: &q_next, ..m };
     let cmd = ObswCommand {
         tau_hat: &tau,
         f_b_hat: Force::zero(),
@@ -74,10 +77,13 @@ fn hls_steps(c: &mut Criterion) {
     for (name, mut hls) in all {
         hls.reset(&q, &qd, &Se3::identity(), &Motion::zero())
             .unwrap();
+        let mut k = 0usize;
         g.bench_function(name, |b| {
             b.iter(|| {
-                hls.observe(black_box(&m)).unwrap();
-                black_box(hls.step(black_box(&m), black_box(&cmd), 1e-3).unwrap());
+                k += 1;
+                let m = if k % 2 == 0 { &m } else { &m_next };
+                hls.observe(black_box(m)).unwrap();
+                black_box(hls.step(black_box(m), black_box(&cmd), 1e-3).unwrap());
             })
         });
     }

@@ -1,5 +1,7 @@
-//! Runs N periods of the M1 step (observe + step) on the LWR-4 with a fixed measurement, for
-//! counting instructions: `benches/callgrind_m1.sh` runs it under callgrind for two N and
+//! Runs N periods of the M1 step (observe + step) on the LWR-4, the joint positions
+//! alternating between two nearby measurements so that every period decouples anew as on a
+//! facility (an unchanged `q` would be served from the last configuration), for counting
+//! instructions: `benches/callgrind_m1.sh` runs it under callgrind for two N and
 //! reports the difference per period, which excludes start-up and model loading.
 //! Run: `cargo run --release --example m1_steps -- 1000`.
 
@@ -16,13 +18,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ogfm = model_from_urdf_file(format!("{assets}/lwr4.urdf"), Root::Fixed)?;
     let mut hls = M1::new(&orbital, &ogfm, "tool", HlsConfig::default())?;
     let q = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
+    let q_next = [0.2001, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
     let qd = [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.05];
     let tau = [0.5; 7];
     hls.reset(&q, &qd, &Se3::identity(), &Motion::zero())?;
     let f_e = Force::new(Vec3::new(1.0, 2.0, 3.0), Vec3::zeros());
-    for _ in 0..periods {
+    for k in 0..periods {
         let m = Measurement {
-            q: black_box(&q),
+            q: black_box(if k % 2 == 0 { &q } else { &q_next }),
             qd: black_box(&qd),
             f_e,
             vehicle: None,

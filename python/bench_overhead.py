@@ -19,7 +19,6 @@ if sys.path and Path(sys.path[0]).resolve() == Path(__file__).resolve().parent:
     del sys.path[0]
 
 import numpy as np  # noqa: E402
-
 import orbhls  # noqa: E402
 
 ASSETS = Path(__file__).resolve().parents[1] / "assets"
@@ -69,8 +68,10 @@ def main():
         calls["pinocchio.rnea (7 dof)"] = lambda: pin.rnea(model, data, q, v, a)
     rows = list(medians_us(calls, args.number, args.repeat).items())
 
-    print(f"orbhls {orbhls.__version__}, {args.repeat} x {args.number} calls, "
-          f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(
+        f"orbhls {orbhls.__version__}, {args.repeat} x {args.number} calls, "
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+    )
     print(f"{'call':<28} {'median (us)':>12}")
     for name, t in rows:
         print(f"{name:<28} {t:>12.3f}")

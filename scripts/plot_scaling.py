@@ -41,7 +41,14 @@ def load(criterion: Path) -> dict:
             for base in BASES:
                 row = []
                 for n in SIZES:
-                    f = criterion / f"scaling_{alg}" / f"{topo}_{base}" / str(n) / "new" / "estimates.json"
+                    f = (
+                        criterion
+                        / f"scaling_{alg}"
+                        / f"{topo}_{base}"
+                        / str(n)
+                        / "new"
+                        / "estimates.json"
+                    )
                     if not f.is_file():
                         missing.append(str(f))
                         continue
@@ -49,7 +56,10 @@ def load(criterion: Path) -> dict:
                 if len(row) == len(SIZES):
                     medians[(alg, topo, base)] = row
     if missing:
-        sys.exit("missing criterion results (run `cargo bench --bench scaling`):\n  " + "\n  ".join(missing))
+        sys.exit(
+            "missing criterion results (run `cargo bench --bench scaling`):\n  "
+            + "\n  ".join(missing)
+        )
     return medians
 
 
@@ -67,7 +77,7 @@ def plot(medians: dict, out: Path) -> None:
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 8), sharex=True)
     n = np.array(SIZES, float)
-    for ax, alg in zip(axes.flat, ALGORITHMS):
+    for ax, alg in zip(axes.flat, ALGORITHMS, strict=True):
         for topo in TOPOLOGIES:
             for base in BASES:
                 ts = np.array(medians[(alg, topo, base)]) / 1e3

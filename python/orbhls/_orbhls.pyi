@@ -19,14 +19,14 @@ dtype or a NaN/infinite entry raises ``ValueError`` or ``TypeError`` whose messa
 argument and the expected shape, for example ``q: expected shape (7,), got (6,)``.
 """
 
+from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
-from typing import Any, Callable, Literal, TypedDict, final
-
-from typing_extensions import disjoint_base
+from typing import Any, Literal, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import disjoint_base
 
 _ArrayLike = npt.ArrayLike
 _Vector = npt.NDArray[np.float64]
@@ -121,7 +121,9 @@ class Model:
         ``M_b`` is the locked inertia, ``M_q`` the fixed-base inertia of the arm.
         """
 
-    def rnea(self, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, base_pose: _ArrayLike | None = None) -> _Vector:
+    def rnea(
+        self, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike, base_pose: _ArrayLike | None = None
+    ) -> _Vector:
         """Inverse dynamics with gravity: the generalized forces ``M(q) a + c(q, v) + g(q)``,
         shape (nv,).
 
@@ -136,7 +138,9 @@ class Model:
             the base frame.
         """
 
-    def aba(self, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, base_pose: _ArrayLike | None = None) -> _Vector:
+    def aba(
+        self, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike, base_pose: _ArrayLike | None = None
+    ) -> _Vector:
         """Forward dynamics with gravity (articulated-body algorithm): the generalized
         acceleration, shape (nv,), under the generalized forces ``tau`` (shape (nv,); for a
         floating base ``[F_b; tau]`` with ``F_b`` the wrench at the base in the base frame).

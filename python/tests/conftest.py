@@ -3,9 +3,8 @@
 from pathlib import Path
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"
 LWR4 = ASSETS / "lwr4.urdf"

@@ -4,9 +4,8 @@ import sys
 import threading
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 from conftest import TOOL, random_pose, random_q
 
 MODELS = ["fixed", "floating"]
@@ -107,7 +106,11 @@ def test_batch_consistency_aba_inverts_rnea(model, rng):
 
 def test_results_are_fresh_c_contiguous_arrays(fixed, rng):
     q, v, a, _ = states(fixed, rng, 4)
-    for out in (fixed.rnea_batch(q, v, a), fixed.crba_batch(q), fixed.frame_jacobian_batch(q, TOOL)):
+    for out in (
+        fixed.rnea_batch(q, v, a),
+        fixed.crba_batch(q),
+        fixed.frame_jacobian_batch(q, TOOL),
+    ):
         assert out.dtype == np.float64 and out.flags.c_contiguous and out.flags.writeable
         assert not np.shares_memory(out, q)
 
@@ -131,9 +134,15 @@ def test_successive_calls_of_every_size_and_after_errors(model, rng):
     for n in (3, 40, 1, 17):
         q, v, a, tau = states(model, rng, n)
         close(model.rnea_batch(q, v, a), [model.rnea(q[k], v[k], a[k]) for k in range(n)])
-        close(model.aba_batch(q, v, tau, base_pose=g[:n]), [model.aba(q[k], v[k], tau[k], base_pose=g[k]) for k in range(n)])
+        close(
+            model.aba_batch(q, v, tau, base_pose=g[:n]),
+            [model.aba(q[k], v[k], tau[k], base_pose=g[k]) for k in range(n)],
+        )
         close(model.crba_batch(q), [model.crba(q[k]) for k in range(n)])
-        close(model.frame_jacobian_batch(q, TOOL), [model.frame_jacobian(q[k], TOOL) for k in range(n)])
+        close(
+            model.frame_jacobian_batch(q, TOOL),
+            [model.frame_jacobian(q[k], TOOL) for k in range(n)],
+        )
     assert np.array_equal(first, kept)
     close(first, [model.rnea(big_q[k], big_v[k], big_a[k], base_pose=g[k]) for k in range(40)])
 
@@ -161,7 +170,11 @@ def test_non_contiguous_and_array_like_inputs(fixed, rng):
 
 def test_broadcast_inputs(fixed, rng):
     q, v, a, _ = states(fixed, rng, 1)
-    got = fixed.rnea_batch(np.broadcast_to(q[0], (4, fixed.nq)), np.broadcast_to(v[0], (4, fixed.nv)), np.repeat(a, 4, 0))
+    got = fixed.rnea_batch(
+        np.broadcast_to(q[0], (4, fixed.nq)),
+        np.broadcast_to(v[0], (4, fixed.nv)),
+        np.repeat(a, 4, 0),
+    )
     close(got, np.repeat(fixed.rnea_batch(q, v, a), 4, 0))
     # A broadcast view far larger than any memory is refused, not copied.
     huge = np.broadcast_to(q[0], (2**50, fixed.nq))
@@ -197,7 +210,9 @@ def test_shape_errors_name_the_argument_and_shape(model, rng):
         model.rnea_batch(q, v, a[:, 1:])
     with pytest.raises(ValueError, match=rf"^tau: expected shape \(5, {nv}\), got \(6, {nv}\)$"):
         model.aba_batch(q, v, np.vstack([tau, tau[:1]]))
-    with pytest.raises(ValueError, match=r"^base_pose: expected shape \(4, 4\) or \(5, 4, 4\), got \(4, 4, 4\)$"):
+    with pytest.raises(
+        ValueError, match=r"^base_pose: expected shape \(4, 4\) or \(5, 4, 4\), got \(4, 4, 4\)$"
+    ):
         model.rnea_batch(q, v, a, base_pose=np.zeros((4, 4, 4)))
     with pytest.raises(TypeError, match=rf"^v: expected an array of shape \(5, {nv}\), got None$"):
         model.aba_batch(q, None, tau)
@@ -205,9 +220,15 @@ def test_shape_errors_name_the_argument_and_shape(model, rng):
 
 def test_shape_errors_are_the_single_calls_class(fixed, rng):
     q, v, a, _ = states(fixed, rng, 3)
-    assert_same_error(lambda: fixed.rnea_batch(q[:, 1:], v, a), lambda: fixed.rnea(q[0, 1:], v[0], a[0]), "^q: ")
+    assert_same_error(
+        lambda: fixed.rnea_batch(q[:, 1:], v, a), lambda: fixed.rnea(q[0, 1:], v[0], a[0]), "^q: "
+    )
     assert_same_error(lambda: fixed.crba_batch([["x"] * 7]), lambda: fixed.crba(["x"] * 7), "^q: ")
-    assert_same_error(lambda: fixed.crba_batch(q.astype(complex)), lambda: fixed.crba(q[0].astype(complex)), "^q: ")
+    assert_same_error(
+        lambda: fixed.crba_batch(q.astype(complex)),
+        lambda: fixed.crba(q[0].astype(complex)),
+        "^q: ",
+    )
 
 
 def test_non_finite_inputs_behave_like_single_calls(model, rng):
@@ -297,7 +318,7 @@ def test_batch_releases_the_gil(fixed, rng):
             inside, go = [False], threading.Event()
             record = []
 
-            def watch():
+            def watch(go=go, record=record, inside=inside):
                 go.wait()
                 record.append(inside[0])
 

@@ -1,9 +1,8 @@
 """The HLS modalities M1, M2, M3 and the baselines P0, P1."""
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 from conftest import TOOL, exp_se3, random_pose, wrench_to_inertial
 from test_model import close
 
@@ -43,8 +42,14 @@ def any_hls(request, floating, fixed, vehicle):
     return orbhls.P1(floating, fixed, TOOL, cutoff_hz=5.0, limit_tolerance=0.05)
 
 
-def vehicle_kwargs(hls, g=np.eye(4), v=np.zeros(6)):
-    return {"vehicle_pose": g, "vehicle_twist": v} if hls.method in ("m2", "m3") else {}
+def vehicle_kwargs(hls, g=None, v=None):
+    """The vehicle measurement of a vehicle modality (default: at rest at the origin)."""
+    if hls.method not in ("m2", "m3"):
+        return {}
+    return {
+        "vehicle_pose": np.eye(4) if g is None else g,
+        "vehicle_twist": np.zeros(6) if v is None else v,
+    }
 
 
 # --- construction ----------------------------------------------------------------------------
@@ -139,8 +144,9 @@ def test_reset_and_observe(any_hls, floating, vehicle, rng):
 
 def test_step_return_types(any_hls):
     any_hls.reset(Q0, np.zeros(7))
-    out = any_hls.step(Q0, np.zeros(7), obsw(Q0, np.zeros(7)), f_e=np.ones(6), dt=DT,
-                       **vehicle_kwargs(any_hls))
+    out = any_hls.step(
+        Q0, np.zeros(7), obsw(Q0, np.zeros(7)), f_e=np.ones(6), dt=DT, **vehicle_kwargs(any_hls)
+    )
     if any_hls.method in ("m1", "p0", "p1"):
         assert isinstance(out, np.ndarray) and out.shape == (7,)
     elif any_hls.method == "m2":
@@ -216,14 +222,22 @@ def test_vehicle_measurements_are_required(floating, vehicle):
         ({"qd": np.zeros((7, 2))}, ValueError, r"qd: expected shape \(7,\), got \(7, 2\)"),
         ({"tau_hat": np.zeros(8)}, ValueError, r"tau_hat: expected shape \(7,\), got \(8,\)"),
         ({"f_e": np.zeros(3)}, ValueError, r"f_e: expected shape \(6,\), got \(3,\)"),
-        ({"f_b_hat": [0, 0, 0, 0, 0, np.nan]}, ValueError, "f_b_hat: non-finite value nan at index 5"),
+        (
+            {"f_b_hat": [0, 0, 0, 0, 0, np.nan]},
+            ValueError,
+            "f_b_hat: non-finite value nan at index 5",
+        ),
         ({"qd": [np.inf] + [0] * 6}, ValueError, "qd: non-finite value inf at index 0"),
         ({"tau_hat": "torques"}, TypeError, "tau_hat: expected an array of real numbers"),
         ({"q": None}, TypeError, "q: expected an array of shape"),
         ({"dt": 0.0}, orbhls.OrbhlsError, "dt = 0: the time step must be positive"),
         ({"dt": np.nan}, orbhls.OrbhlsError, "dt = NaN"),
         ({"dt": "1ms"}, TypeError, "dt: expected a real number, got str"),
-        ({"q": Q0 + np.array([3.5, 0, 0, 0, 0, 0, 0])}, orbhls.OrbhlsError, r"q\[0\] = .*outside the joint limits"),
+        (
+            {"q": Q0 + np.array([3.5, 0, 0, 0, 0, 0, 0])},
+            orbhls.OrbhlsError,
+            r"q\[0\] = .*outside the joint limits",
+        ),
     ],
 )
 def test_step_bad_input_leaves_the_state_unchanged(any_hls, kwargs, exc, pattern):
@@ -264,10 +278,10 @@ def test_limit_tolerance(floating, fixed):
 # --- closed loops ----------------------------------------------------------------------------
 
 
-def run_m1_loop(m1, plant, steps, g0=np.eye(4)):
+def run_m1_loop(m1, plant, steps, g0=None):
     """A fixed-base LWR-4 plant (semi-implicit Euler on Model.aba) driven by M1.step."""
     q, qd = Q0.copy(), np.zeros(7)
-    m1.reset(q, qd, base_pose=g0, base_twist=V0)
+    m1.reset(q, qd, base_pose=np.eye(4) if g0 is None else g0, base_twist=V0)
     log = []
     for _ in range(steps):
         tau = m1.step(q, qd, obsw(q, qd), dt=DT)

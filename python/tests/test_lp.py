@@ -1,9 +1,8 @@
 """The Lagrange-Poincare quantities of a floating model, against their definitions."""
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 from conftest import TOOL, random_q
 from test_model import close
 
@@ -35,7 +34,10 @@ def test_locked_velocity_decouples_the_kinetic_energy(floating, rng):
     q = random_q(rng, floating)
     v = rng.uniform(-1, 1, 13)
     mu = v[:6] + floating.mechanical_connection(q) @ v[6:]
-    t = 0.5 * mu @ floating.locked_inertia(q) @ mu + 0.5 * v[6:] @ floating.reduced_inertia(q) @ v[6:]
+    t = (
+        0.5 * mu @ floating.locked_inertia(q) @ mu
+        + 0.5 * v[6:] @ floating.reduced_inertia(q) @ v[6:]
+    )
     close(t, floating.kinetic_energy(q, v), 1e-10)
     # The momentum at {B} is M_b mu.
     close(floating.momentum(q, v), floating.locked_inertia(q) @ mu, 1e-10)

@@ -3,9 +3,8 @@
 import os
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 from conftest import LWR4, ORBITAL_LWR4, TOOL, exp_se3, random_pose, random_q
 
 JOINTS = [f"joint_{i}" for i in range(7)]
@@ -164,7 +163,7 @@ def test_frame_pose_and_jacobian(model, rng):
     assert j.shape == (6, model.nv)
     # Body twist of the tool by finite differences of its pose along v: g(t)^-1 dg/dt = J v^.
     h = 1e-6
-    qv = v[-model.nq:]
+    qv = v[-model.nq :]
     gb_plus = g @ exp_se3(h * v[:6]) if model.is_floating else g
     gb_minus = g @ exp_se3(-h * v[:6]) if model.is_floating else g
     plus = model.frame_pose(q + h * qv, TOOL, gb_plus)
@@ -198,7 +197,7 @@ def test_momentum_and_energies(model, rng):
         (model.potential_energy(q + h * e, g) - model.potential_energy(q - h * e, g)) / (2 * h)
         for e in np.eye(model.nq)
     ]
-    close(grad, model.gravity_torques(q, g)[-model.nq:], 1e-6)
+    close(grad, model.gravity_torques(q, g)[-model.nq :], 1e-6)
 
 
 # --- input conversion ----------------------------------------------------------------------
@@ -228,8 +227,11 @@ def test_memory_layouts_keep_the_logical_order(floating, rng):
     close(floating.frame_pose(q, TOOL, base_pose=big[::2, ::2]), ref, 0.0)
     close(floating.frame_pose(q[::-1].copy()[::-1], TOOL, base_pose=g), ref, 0.0)
     v = rng.uniform(-1, 1, 13)
-    close(floating.rnea(q, v[::-1][::-1], v, g.astype(np.float32).astype(np.float64)),
-          floating.rnea(q, v, v, g), 1e-6)
+    close(
+        floating.rnea(q, v[::-1][::-1], v, g.astype(np.float32).astype(np.float64)),
+        floating.rnea(q, v, v, g),
+        1e-6,
+    )
 
 
 def test_float32_input_is_cast(fixed, rng):
@@ -241,24 +243,64 @@ def test_float32_input_is_cast(fixed, rng):
     "call, exc, pattern",
     [
         (lambda m, z: m.crba(np.zeros(6)), ValueError, r"q: expected shape \(7,\), got \(6,\)"),
-        (lambda m, z: m.crba(np.zeros((7, 1))), ValueError, r"q: expected shape \(7,\), got \(7, 1\)"),
+        (
+            lambda m, z: m.crba(np.zeros((7, 1))),
+            ValueError,
+            r"q: expected shape \(7,\), got \(7, 1\)",
+        ),
         (lambda m, z: m.crba(1.0), ValueError, r"q: expected shape \(7,\), got \(\)"),
         (lambda m, z: m.crba([0.0] * 8), ValueError, r"q: expected shape \(7,\), got \(8,\)"),
         (lambda m, z: m.rnea(z, z[:3], z), ValueError, r"v: expected shape \(7,\), got \(3,\)"),
         (lambda m, z: m.rnea(z, z, z[:3]), ValueError, r"a: expected shape \(7,\), got \(3,\)"),
         (lambda m, z: m.aba(z, z, z[:3]), ValueError, r"tau: expected shape \(7,\), got \(3,\)"),
-        (lambda m, z: m.rnea(z, z, z, np.eye(3)), ValueError, r"base_pose: expected shape \(4, 4\)"),
-        (lambda m, z: m.rnea(z, z, z, 2 * np.eye(4)), ValueError, "base_pose: expected a 4x4 homogeneous"),
-        (lambda m, z: m.rnea(z, z, z, np.ones((4, 4))), ValueError, "base_pose: expected a 4x4 homogeneous"),
+        (
+            lambda m, z: m.rnea(z, z, z, np.eye(3)),
+            ValueError,
+            r"base_pose: expected shape \(4, 4\)",
+        ),
+        (
+            lambda m, z: m.rnea(z, z, z, 2 * np.eye(4)),
+            ValueError,
+            "base_pose: expected a 4x4 homogeneous",
+        ),
+        (
+            lambda m, z: m.rnea(z, z, z, np.ones((4, 4))),
+            ValueError,
+            "base_pose: expected a 4x4 homogeneous",
+        ),
         (lambda m, z: m.rnea(z, z, z, np.diag([1.0, 1.0, -1.0, 1.0])), ValueError, "det R"),
-        (lambda m, z: m.rnea([np.nan] + [0] * 6, z, z), ValueError, "q: non-finite value nan at index 0"),
-        (lambda m, z: m.rnea(z, z, [0] * 6 + [np.inf]), ValueError, "a: non-finite value inf at index 6"),
+        (
+            lambda m, z: m.rnea([np.nan] + [0] * 6, z, z),
+            ValueError,
+            "q: non-finite value nan at index 0",
+        ),
+        (
+            lambda m, z: m.rnea(z, z, [0] * 6 + [np.inf]),
+            ValueError,
+            "a: non-finite value inf at index 6",
+        ),
         (lambda m, z: m.aba(z, z, np.full(7, np.nan)), ValueError, "tau: non-finite"),
-        (lambda m, z: m.frame_pose(z, TOOL, np.full((4, 4), np.nan)), ValueError, r"base_pose: non-finite value nan at index \(0, 0\)"),
+        (
+            lambda m, z: m.frame_pose(z, TOOL, np.full((4, 4), np.nan)),
+            ValueError,
+            r"base_pose: non-finite value nan at index \(0, 0\)",
+        ),
         (lambda m, z: m.bias_forces(z, [np.nan] * 7), ValueError, "v: non-finite"),
-        (lambda m, z: m.momentum(None, z), TypeError, r"q: expected an array of shape \(7,\), got None"),
-        (lambda m, z: m.kinetic_energy("abcdefg", z), TypeError, "q: expected an array of real numbers"),
-        (lambda m, z: m.kinetic_energy(z, ["a"] * 7), TypeError, "v: expected an array of real numbers"),
+        (
+            lambda m, z: m.momentum(None, z),
+            TypeError,
+            r"q: expected an array of shape \(7,\), got None",
+        ),
+        (
+            lambda m, z: m.kinetic_energy("abcdefg", z),
+            TypeError,
+            "q: expected an array of real numbers",
+        ),
+        (
+            lambda m, z: m.kinetic_energy(z, ["a"] * 7),
+            TypeError,
+            "v: expected an array of real numbers",
+        ),
         (lambda m, z: m.potential_energy(z.astype(complex)), TypeError, "q: .*complex128"),
         (lambda m, z: m.gravity_torques({"q": 1}), TypeError, "q:"),
         (lambda m, z: m.gravity_torques([1, 2, [3]]), ValueError, "q: expected an array"),

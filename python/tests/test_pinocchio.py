@@ -8,7 +8,6 @@ root joint; Pinocchio's configuration is ``[x, y, z, qx, qy, qz, qw, q_arm]`` an
 
 import numpy as np
 import pytest
-
 from conftest import LWR4, ORBITAL_LWR4, TOOL
 
 pin = pytest.importorskip(
@@ -29,8 +28,11 @@ def rel_close(ours, ref, what):
 
 
 def pin_model(path, floating):
-    model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer()) if floating else (
-        pin.buildModelFromUrdf(str(path)))
+    model = (
+        pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+        if floating
+        else (pin.buildModelFromUrdf(str(path)))
+    )
     model.gravity = pin.Motion(np.array([0.0, 0.0, -9.81, 0.0, 0.0, 0.0]))
     return model
 
@@ -55,11 +57,14 @@ def test_against_pinocchio_fixed(fixed, rng):
         rel_close(fixed.frame_jacobian(q, TOOL), j, f"frame_jacobian #{k}")
         pin.framesForwardKinematics(model, data, q)
         rel_close(fixed.frame_pose(q, TOOL), data.oMf[fid].homogeneous, f"frame_pose #{k}")
-        rel_close(fixed.gravity_torques(q), pin.computeGeneralizedGravity(model, data, q),
-                  f"gravity #{k}")
-        rel_close(fixed.bias_forces(q, v),
-                  pin.nonLinearEffects(model, data, q, v) - pin.computeGeneralizedGravity(
-                      model, data, q), f"bias #{k}")
+        rel_close(
+            fixed.gravity_torques(q), pin.computeGeneralizedGravity(model, data, q), f"gravity #{k}"
+        )
+        rel_close(
+            fixed.bias_forces(q, v),
+            pin.nonLinearEffects(model, data, q, v) - pin.computeGeneralizedGravity(model, data, q),
+            f"bias #{k}",
+        )
 
 
 def test_against_pinocchio_floating(floating, rng):
@@ -77,16 +82,28 @@ def test_against_pinocchio_floating(floating, rng):
         a, tau = rng.uniform(-2, 2, 13), rng.uniform(-10, 10, 13)
 
         rel_close(floating.crba(q_arm), full_crba(model, data, q_pin), f"crba #{k}")
-        rel_close(floating.rnea(q_arm, v, a, base_pose=base), pin.rnea(model, data, q_pin, v, a),
-                  f"rnea #{k}")
-        rel_close(floating.aba(q_arm, v, tau, base_pose=base),
-                  pin.aba(model, data, q_pin, v, tau), f"aba #{k}")
+        rel_close(
+            floating.rnea(q_arm, v, a, base_pose=base),
+            pin.rnea(model, data, q_pin, v, a),
+            f"rnea #{k}",
+        )
+        rel_close(
+            floating.aba(q_arm, v, tau, base_pose=base),
+            pin.aba(model, data, q_pin, v, tau),
+            f"aba #{k}",
+        )
         j = pin.computeFrameJacobian(model, data, q_pin, fid, pin.LOCAL)
         rel_close(floating.frame_jacobian(q_arm, TOOL), j, f"frame_jacobian #{k}")
         pin.framesForwardKinematics(model, data, q_pin)
-        rel_close(floating.frame_pose(q_arm, TOOL, base_pose=base), data.oMf[fid].homogeneous,
-                  f"frame_pose #{k}")
+        rel_close(
+            floating.frame_pose(q_arm, TOOL, base_pose=base),
+            data.oMf[fid].homogeneous,
+            f"frame_pose #{k}",
+        )
         m = full_crba(model, data, q_pin)
         rel_close(floating.momentum(q_arm, v), (m @ v)[:6], f"momentum #{k}")
-        rel_close(floating.kinetic_energy(q_arm, v),
-                  pin.computeKineticEnergy(model, data, q_pin, v), f"kinetic #{k}")
+        rel_close(
+            floating.kinetic_energy(q_arm, v),
+            pin.computeKineticEnergy(model, data, q_pin, v),
+            f"kinetic #{k}",
+        )

@@ -6,10 +6,8 @@ g(q) - D qd) in the same step, stays latched, and clears only once the condition
 import math
 
 import numpy as np
-import pytest
-
 import orbhls
-
+import pytest
 from conftest import TOOL
 
 Q0 = np.array([0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1])
@@ -70,7 +68,9 @@ def test_joint_beyond_its_limit_and_torque_spike(sup, fixed):
     tau = sup.step(q, qd, np.zeros(7), t=0.0)
     assert sup.fault["quantity"] == "q" and sup.fault["index"] == 1
     assert sup.fault["limit"] == pytest.approx(fixed.upper[1])
-    np.testing.assert_allclose(tau, np.clip(hold(fixed, q, qd), -fixed.effort_limit, fixed.effort_limit), atol=1e-12)
+    np.testing.assert_allclose(
+        tau, np.clip(hold(fixed, q, qd), -fixed.effort_limit, fixed.effort_limit), atol=1e-12
+    )
     with pytest.raises(orbhls.OrbhlsError):
         sup.reset(q, qd)
     sup.reset(Q0, qd)
@@ -96,14 +96,18 @@ def test_stale_timestamp_and_watchdog(sup):
 
 def test_vehicle_supervisor_holds_the_last_pose(floating):
     m3 = orbhls.M3(floating, floating, TOOL)
-    s = orbhls.Supervisor(m3, floating, floating, TOOL, workspace_min=[-1, -1, -1], workspace_max=[1, 1, 1])
+    s = orbhls.Supervisor(
+        m3, floating, floating, TOOL, workspace_min=[-1, -1, -1], workspace_max=[1, 1, 1]
+    )
     s.reset(Q0, np.zeros(7))
     pose = np.eye(4)
     pose[0, 3] = 0.5
     s.step(Q0, np.zeros(7), np.zeros(7), vehicle_pose=pose, vehicle_twist=np.zeros(6), t=0.0)
     out = pose.copy()
     out[0, 3] = 1.5
-    tau, setpoint, twist = s.step(Q0, np.zeros(7), np.zeros(7), vehicle_pose=out, vehicle_twist=np.zeros(6), t=0.001)
+    tau, setpoint, twist = s.step(
+        Q0, np.zeros(7), np.zeros(7), vehicle_pose=out, vehicle_twist=np.zeros(6), t=0.001
+    )
     assert s.fault["quantity"] == "vehicle_position" and s.fault["index"] == 0
     np.testing.assert_array_equal(setpoint, pose)
     np.testing.assert_array_equal(twist, np.zeros(6))
@@ -121,8 +125,13 @@ def test_vehicle_setpoint_angular_rate(floating):
     f_b_hat = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 400.0])
     for k in range(2000):
         tau, setpoint, twist = s.step(
-            Q0, np.zeros(7), np.zeros(7), f_b_hat=f_b_hat, vehicle_pose=pose,
-            vehicle_twist=np.zeros(6), t=k * 1e-3,
+            Q0,
+            np.zeros(7),
+            np.zeros(7),
+            f_b_hat=f_b_hat,
+            vehicle_pose=pose,
+            vehicle_twist=np.zeros(6),
+            t=k * 1e-3,
         )
         if s.fault is not None:
             break

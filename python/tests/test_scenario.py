@@ -8,9 +8,8 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
-import pytest
-
 import orbhls
+import pytest
 from conftest import ASSETS
 
 SCENARIOS = sorted((ASSETS / "scenarios").glob("*.toml"))
@@ -143,9 +142,7 @@ def test_every_shipped_scenario_loads():
 
 
 def test_methods_default_to_the_facility(tmp_path):
-    path = write_scenario(
-        tmp_path, LWR4, [(r"^methods = .*\n", "", 1), (r"^method = .*\n", "", 1)]
-    )
+    path = write_scenario(tmp_path, LWR4, [(r"^methods = .*\n", "", 1), (r"^method = .*\n", "", 1)])
     s = orbhls.Scenario.from_toml(path)
     assert s.methods == ["m1", "p0", "p1"]
     assert s.default_method == "m1"

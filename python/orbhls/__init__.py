@@ -23,6 +23,7 @@ Contents:
   simulated facility with its reference run and returns a dict with the summary (as the
   ``orbhls`` command line's JSON) and the time series as NumPy arrays; ``obsw`` may be a
   Python callable ``(t, state) -> (f_b_hat, tau_hat)``; ``log`` writes the MCAP log.
+  ``Scenario.from_dict(config, base_dir)`` builds one from a dict with the file's keys.
 * :class:`OrbhlsError`: errors reported by the core and the scenario runner (a
   ``ValueError``); :class:`ScenarioNotFoundError`: a scenario file that cannot be read (also
   a ``FileNotFoundError``).

@@ -22,7 +22,7 @@ argument and the expected shape, for example ``q: expected shape (7,), got (6,)`
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
-from typing import Any, Literal, TypedDict, final
+from typing import Any, Literal, NotRequired, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -607,6 +607,25 @@ class _Summary(TypedDict):
     limits: _Limits
     wall_time_s: float
     """Wall time of the whole run, reference included (s)."""
+    faults: NotRequired[list[_FaultRecord]]
+    """Only when the safety supervisor stopped the run: its fault (the run ended after that
+    period; ``steps`` counts the periods run and the time series end there)."""
+
+class _FaultRecord(TypedDict):
+    """A fault of the safety supervisor in a run's summary."""
+
+    t: float
+    """Start of the period in which it was detected (s)."""
+    quantity: str
+    """Short name: ``"q"``, ``"qd"``, ``"tau"``, ``"vehicle_speed"``, ..."""
+    index: int | None
+    """Joint or axis, where relevant."""
+    value: float | None
+    """The offending value (``None`` when not finite)."""
+    limit: float | None
+    """The limit it crossed (``None`` where none)."""
+    message: str
+    """The fault in a sentence."""
 
 class _RunResult(TypedDict):
     """The result of :meth:`Scenario.run`: a plain ``dict`` with the summary and one
@@ -659,6 +678,10 @@ class _RunResult(TypedDict):
     """(N, n): the facility's true joint positions (rad)."""
     plant_qd: _Matrix
     """(N, n): the facility's true joint velocities (rad/s)."""
+    facility_momentum: _Matrix
+    """(N, 6): vehicle facilities: the momentum map measured on the facility (the orbital
+    robot's ``J`` at the measured vehicle pose, its filtered twist and the measured joints;
+    inertial, linear first); NaN on the fixed-base facility."""
     ref_q: _Matrix
     """(N, n): the reference run's joint positions (rad)."""
     ref_qd: _Matrix
@@ -667,6 +690,8 @@ class _RunResult(TypedDict):
     """(N, 4, 4): the reference run's spacecraft pose (inertial frame)."""
     ref_base_twist: _Matrix
     """(N, 6): the reference run's spacecraft body twist."""
+    ref_locked_velocity: _Matrix
+    """(N, 6): the reference run's locked velocity ``mu``."""
     ref_momentum: _Matrix
     """(N, 6): the reference run's momentum map (inertial, linear first)."""
     ref_f_e: _Matrix
@@ -680,10 +705,11 @@ class Scenario:
     by the ``orbhls`` command line): the orbital robot, the facility and its model errors,
     the sensors and delays, the contacts and pushes, and the on-board software (OBSW).
 
-    Load with :meth:`from_toml`; :meth:`run` runs it on the simulated facility with its
-    reference run (the orbital robot alone in free fall, with the same OBSW, the same pushes
-    and the same client structure), the truth every run is scored against. A scenario is
-    immutable; runs may be made from several threads (each run releases the GIL).
+    Load with :meth:`from_toml`, or build from a dict of the same keys with :meth:`from_dict`;
+    :meth:`run` runs it on the simulated facility with its reference run (the orbital robot
+    alone in free fall, with the same OBSW, the same pushes and the same client structure),
+    the truth every run is scored against. A scenario is immutable; runs may be made from
+    several threads (each run releases the GIL).
     """
 
     @staticmethod
@@ -699,15 +725,40 @@ class Scenario:
                 ``scenario.toml: `dt` = 0.5: must lie in [0.00001, 0.1]``.
         """
 
+    @staticmethod
+    def from_dict(config: dict[str, Any], base_dir: str | PathLike[str] | None = None) -> Scenario:
+        """Builds a scenario from a dict with the keys of a scenario file, for example a file
+        read with ``tomllib`` and then changed, checked by the same rules as the file.
+
+        Values are ``bool``, ``int``, ``float``, ``str`` (``os.PathLike`` too), lists or
+        tuples, NumPy arrays and scalars, and dicts for tables (a list of dicts for ``push``
+        and ``fault``); ``None`` is not a value (leave the key out for its default).
+
+        Args:
+            config: the scenario's keys. Without a ``name`` key the scenario is called
+                ``"scenario"``.
+            base_dir: the folder model paths (``orbital.urdf``, ``facility.arm_urdf``) are
+                relative to; ``None``: the current folder.
+
+        Raises:
+            TypeError: ``config`` is not a dict, a key is not a ``str``, or a value has none
+                of the types above (the message names the key).
+            ValueError: ``base_dir`` is not a folder.
+            OrbhlsError: an unknown key, a missing, mistyped or out-of-range value, a model
+                file that cannot be loaded: the message starts with ``scenario dict:`` and
+                names the key, e.g. ``scenario dict: unknown field `colour`, expected one of
+                ... in `facility```.
+        """
+
     @property
     def name(self) -> str:
-        """The ``name`` key, or the file's stem."""
+        """The ``name`` key, or the file's stem (``"scenario"`` for :meth:`from_dict`)."""
     @property
     def description(self) -> str:
         """The ``description`` key (empty by default)."""
     @property
-    def path(self) -> Path:
-        """The scenario file, as given to :meth:`from_toml`."""
+    def path(self) -> Path | None:
+        """The scenario file, as given to :meth:`from_toml`; ``None`` for :meth:`from_dict`."""
     @property
     def facility(self) -> Literal["fixed_base", "admittance_vehicle", "impedance_vehicle"]:
         """The facility kind (``facility.kind``)."""

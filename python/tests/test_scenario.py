@@ -266,10 +266,12 @@ def test_series_shapes(runs, short):
         "contact": (k,),
         "plant_q": (k, n),
         "plant_qd": (k, n),
+        "facility_momentum": (k, 6),
         "ref_q": (k, n),
         "ref_qd": (k, n),
         "ref_base_pose": (k, 4, 4),
         "ref_base_twist": (k, 6),
+        "ref_locked_velocity": (k, 6),
         "ref_momentum": (k, 6),
         "ref_f_e": (k, 6),
         "ref_contact": (k,),
@@ -280,7 +282,11 @@ def test_series_shapes(runs, short):
             assert r[name].shape == shape, name
             want = np.bool_ if name.endswith("contact") else np.float64
             assert r[name].dtype == want, name
-            assert np.all(np.isfinite(r[name])), name
+            if name == "facility_momentum":
+                # Measured on vehicle facilities only.
+                assert np.all(np.isnan(r[name])), name
+            else:
+                assert np.all(np.isfinite(r[name])), name
         np.testing.assert_allclose(r["t"], np.arange(k) * short.dt, rtol=0, atol=1e-12)
         for g in (r["base_pose"], r["ref_base_pose"]):
             np.testing.assert_allclose(g[:, 3], np.tile([0, 0, 0, 1.0], (k, 1)), atol=0)
@@ -564,3 +570,196 @@ def test_scenario_path_is_the_given_one(tmp_path):
     path = short_lwr4(tmp_path)
     assert orbhls.Scenario.from_toml(path).path == path
     assert orbhls.Scenario.from_toml(str(path)).path == path
+
+
+# --- Scenario.from_dict ----------------------------------------------------------------------
+
+SCENARIOS_DIR = ASSETS / "scenarios"
+
+
+def shipped(name, **changes):
+    """A shipped scenario as a dict (tomllib), with top-level keys changed."""
+    config = tomllib.loads((SCENARIOS_DIR / f"{name}.toml").read_text())
+    config.update(changes)
+    return config
+
+
+def short_dict():
+    """The shortened Scenario 1 of `short_lwr4`, as a dict."""
+    config = shipped("scenario1_lwr4", duration=DURATION)
+    config["push"][0]["start"] = PUSH_START
+    return config
+
+
+def test_from_dict_runs_as_the_file(short):
+    s = orbhls.Scenario.from_dict(short_dict(), base_dir=SCENARIOS_DIR)
+    assert s.path is None
+    assert s.name == "scenario"
+    assert (s.facility, s.methods, s.dt, s.steps, s.seed, s.nq) == (
+        short.facility,
+        short.methods,
+        short.dt,
+        short.steps,
+        short.seed,
+        short.nq,
+    )
+    a, b = s.run("p1"), short.run("p1")
+    for name in set(b) - {"summary"}:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    for key in set(b["summary"]) - TIMING_KEYS - {"scenario"}:
+        assert a["summary"][key] == b["summary"][key], key
+    assert a["summary"]["scenario"] == "scenario"
+
+
+def test_from_dict_changed_keys_change_the_run():
+    config = short_dict()
+    config["name"] = "no pushes"
+    del config["push"]
+    config["sensors"] = {"encoder_noise": 0.0, "encoder_resolution": 0.0}
+    s = orbhls.Scenario.from_dict(config, base_dir=str(SCENARIOS_DIR))
+    assert s.name == "no pushes"
+    r = s.run("m1")
+    assert r["summary"]["steps"] == s.steps and "faults" not in r["summary"]
+    assert not r["contact"].any()
+    assert r["summary"]["contact"]["first_s"] is None
+    # Exact encoders: the HLS sees the facility's joints one period (the default measurement
+    # delay) late, exactly; with the shipped noisy, quantized encoders it does not.
+    np.testing.assert_array_equal(r["q"][1:], r["plant_q"][:-1])
+    noisy = orbhls.Scenario.from_dict(short_dict(), base_dir=SCENARIOS_DIR).run("m1")
+    assert not np.array_equal(noisy["q"][1:], noisy["plant_q"][:-1])
+    assert np.abs(noisy["q"][1:] - noisy["plant_q"][:-1]).max() < 1e-4
+
+
+def test_from_dict_accepts_numpy_and_paths():
+    config = short_dict()
+    config["orbital"]["q0"] = np.array(config["orbital"]["q0"])
+    config["duration"] = np.float64(0.05)
+    config["seed"] = np.int64(4)
+    config["orbital"]["urdf"] = (SCENARIOS_DIR / config["orbital"]["urdf"]).resolve()
+    config["push"] = tuple(config["push"])
+    s = orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    assert (s.steps, s.seed) == (50, 4)
+    assert s.run("m1")["q"][0] == pytest.approx(short_dict()["orbital"]["q0"], abs=1e-5)
+
+
+def test_from_dict_paths_are_relative_to_base_dir(tmp_path):
+    with pytest.raises(orbhls.OrbhlsError, match=r"^scenario dict: `orbital.urdf`"):
+        orbhls.Scenario.from_dict(short_dict(), base_dir=tmp_path)
+    with pytest.raises(ValueError, match="base_dir: .*missing is not a folder"):
+        orbhls.Scenario.from_dict(short_dict(), base_dir=tmp_path / "missing")
+    with pytest.raises(TypeError, match="base_dir"):
+        orbhls.Scenario.from_dict(short_dict(), base_dir=3)
+
+
+def _bogus_key(c):
+    c["bogus_key"] = 1
+
+
+def _bogus_nested_key(c):
+    c["facility"]["colour"] = 3
+
+
+def _bogus_push_key(c):
+    c["push"][1]["strength"] = 1.0
+
+
+def _bad_type(c):
+    c["dt"] = "fast"
+
+
+def _bad_nested_type(c):
+    c["facility"]["errors"]["mass"] = [0.1]
+
+
+def _out_of_range(c):
+    c["dt"] = 0.5
+
+
+def _missing(c):
+    del c["duration"]
+
+
+def _bad_q0(c):
+    c["orbital"]["q0"] = [0.2, 0.5]
+
+
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        (_bogus_key, ["unknown field `bogus_key`"]),
+        (_bogus_nested_key, ["unknown field `colour`", "in `facility`"]),
+        (_bogus_push_key, ["unknown field `strength`", "push"]),
+        (_bad_type, ["invalid type", "in `dt`"]),
+        (_bad_nested_type, ["invalid type", "in `facility.errors.mass`"]),
+        (_out_of_range, ["`dt` = 0.5: must lie in"]),
+        (_missing, ["missing field `duration`"]),
+        (_bad_q0, ["`orbital.q0`"]),
+    ],
+)
+def test_from_dict_bad_values_name_the_key(change, words):
+    config = short_dict()
+    change(config)
+    with pytest.raises(orbhls.OrbhlsError) as e:
+        orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    msg = str(e.value)
+    assert msg.startswith("scenario dict: ") and "\n" not in msg
+    for w in words:
+        assert w in msg
+
+
+def test_from_dict_values_that_are_not_toml_raise_type_error():
+    for key, value, match in [
+        ("duration", None, r"`duration`: None is not a scenario value"),
+        ("duration", object(), r"`duration`: expected a bool, int, float, str, list or dict"),
+        ("duration", 2**70, r"`duration`: integer .* out of the 64-bit range"),
+    ]:
+        config = short_dict()
+        config[key] = value
+        with pytest.raises((TypeError, ValueError), match=match):
+            orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    config = short_dict()
+    config["facility"]["errors"]["mass"] = None
+    with pytest.raises(TypeError, match=r"`facility.errors.mass`: None"):
+        orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    config = short_dict()
+    config["orbital"]["q0"][3] = {1, 2}
+    with pytest.raises(TypeError, match=r"`orbital.q0\[3\]`"):
+        orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    config = short_dict()
+    config["facility"][7] = 1
+    with pytest.raises(TypeError, match=r"`facility`: keys must be str, got int 7"):
+        orbhls.Scenario.from_dict(config, base_dir=SCENARIOS_DIR)
+    with pytest.raises(TypeError, match="config: expected a dict, got list"):
+        orbhls.Scenario.from_dict([("duration", 1.0)])
+
+
+def test_from_dict_method_errors_name_the_dict():
+    s = orbhls.Scenario.from_dict(short_dict(), base_dir=SCENARIOS_DIR)
+    with pytest.raises(orbhls.OrbhlsError, match=r"^scenario dict: method `m3` is not valid"):
+        s.run("m3")
+
+
+def test_vehicle_series_facility_momentum_and_reference_locked_velocity():
+    """On a vehicle facility the momentum map measured on the facility is a series, and its
+    drift is the summary's; the reference's locked velocity is V_b + A_l qdot."""
+    config = shipped("scenario1_vehicle", duration=0.3)
+    # The spacecraft drifts and turns from the start: mu is not zero.
+    config["orbital"]["base_twist"] = [0.01, 0.0, -0.005, 0.0, 0.002, 0.01]
+    s = orbhls.Scenario.from_dict(config, SCENARIOS_DIR)
+    r = s.run("m3")
+    jf = r["facility_momentum"]
+    assert jf.shape == (s.steps, 6) and np.all(np.isfinite(jf))
+    assert not r["contact"].any()
+    d = jf - jf[0]
+    drift = r["summary"]["facility_momentum_drift_free"]
+    assert drift["linear"] == pytest.approx(np.linalg.norm(d[:, :3], axis=1).max(), rel=1e-12)
+    assert drift["angular"] == pytest.approx(np.linalg.norm(d[:, 3:], axis=1).max(), rel=1e-12)
+    assert drift["linear"] > 0.0
+    # The measured momentum map is not the HLS's (the servo lags and the twist is filtered).
+    assert np.abs(jf - r["momentum"]).max() > 1e-6
+    vehicle = orbhls.Model.from_urdf(ASSETS / "orbital_lwr4_600kg.urdf", floating_base=True)
+    for k in (0, s.steps // 2, s.steps - 1):
+        q, qd = r["ref_q"][k], r["ref_qd"][k]
+        mu = r["ref_base_twist"][k] + vehicle.mechanical_connection(q) @ qd
+        np.testing.assert_allclose(r["ref_locked_velocity"][k], mu, rtol=1e-9, atol=1e-12)
+    assert np.linalg.norm(r["ref_locked_velocity"], axis=1).min() > 1e-2

@@ -1,8 +1,9 @@
 //! `orbhls.Scenario`: the TOML scenarios of `orbhls-sim` run on the simulated facility, with
 //! the reference run, the summary, the time series and the optional MCAP log; the OBSW may be
-//! a Python callable.
+//! a Python callable. A scenario is read from its file or built from a dict with the file's
+//! keys.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use numpy::ndarray::{ArrayD, IxDyn};
@@ -12,12 +13,12 @@ use orbhls_core::{Force, Motion, Se3};
 use orbhls_sim::log::StepRecord;
 use orbhls_sim::obsw::{Obsw, ObswOutput};
 use orbhls_sim::run::{RunOptions, Runner};
-use orbhls_sim::scenario::{self, FacilityKind, Scenario};
+use orbhls_sim::scenario::{self, FacilityKind, Scenario, ScenarioConfig};
 use orbhls_sim::SimError;
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyList, PyTuple, PyType};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple, PyType};
 
 use crate::convert::{force_out, motion_out, path_arg, pose_out, str_arg, vec_out, vector};
 use crate::OrbhlsError;
@@ -209,10 +210,12 @@ struct Series {
     contact: Vec<bool>,
     plant_q: Vec<f64>,
     plant_qd: Vec<f64>,
+    facility_momentum: Vec<f64>,
     ref_q: Vec<f64>,
     ref_qd: Vec<f64>,
     ref_base_pose: Vec<f64>,
     ref_base_twist: Vec<f64>,
+    ref_locked_velocity: Vec<f64>,
     ref_momentum: Vec<f64>,
     ref_f_e: Vec<f64>,
     ref_contact: Vec<bool>,
@@ -259,10 +262,12 @@ impl Series {
             contact: Vec::with_capacity(steps),
             plant_q: v(n),
             plant_qd: v(n),
+            facility_momentum: v(6),
             ref_q: v(n),
             ref_qd: v(n),
             ref_base_pose: v(16),
             ref_base_twist: v(6),
+            ref_locked_velocity: v(6),
             ref_momentum: v(6),
             ref_f_e: v(6),
             ref_contact: Vec::with_capacity(steps),
@@ -290,11 +295,16 @@ impl Series {
         self.contact.push(r.contact.1.active());
         self.plant_q.extend_from_slice(r.plant_q);
         self.plant_qd.extend_from_slice(r.plant_qd);
+        match &r.facility_momentum {
+            Some(j) => push_force(&mut self.facility_momentum, j),
+            None => self.facility_momentum.extend_from_slice(&[f64::NAN; 6]),
+        }
         let s = r.reference;
         self.ref_q.extend_from_slice(s.q.as_slice());
         self.ref_qd.extend_from_slice(s.qd.as_slice());
         push_pose(&mut self.ref_base_pose, &s.g_b);
         push_motion(&mut self.ref_base_twist, &s.v_b);
+        push_motion(&mut self.ref_locked_velocity, &s.mu);
         push_force(&mut self.ref_momentum, &s.momentum_map);
         push_force(&mut self.ref_f_e, &r.ref_contact.0);
         self.ref_contact.push(r.ref_contact.1.active());
@@ -329,10 +339,12 @@ impl Series {
         d.set_item("contact", PyArrayDyn::from_owned_array(py, contact))?;
         put("plant_q", self.plant_q, &[k, n])?;
         put("plant_qd", self.plant_qd, &[k, n])?;
+        put("facility_momentum", self.facility_momentum, &[k, 6])?;
         put("ref_q", self.ref_q, &[k, n])?;
         put("ref_qd", self.ref_qd, &[k, n])?;
         put("ref_base_pose", self.ref_base_pose, &[k, 4, 4])?;
         put("ref_base_twist", self.ref_base_twist, &[k, 6])?;
+        put("ref_locked_velocity", self.ref_locked_velocity, &[k, 6])?;
         put("ref_momentum", self.ref_momentum, &[k, 6])?;
         put("ref_f_e", self.ref_f_e, &[k, 6])?;
         let ref_contact = ArrayD::from_shape_vec(IxDyn(&[k]), self.ref_contact)
@@ -349,10 +361,119 @@ impl Series {
 #[pyclass(name = "Scenario", module = "orbhls", frozen)]
 pub struct PyScenario {
     inner: Arc<Scenario>,
+    /// Built by ``from_dict``: no file.
+    from_dict: bool,
+}
+
+/// How errors of ``from_dict`` name the scenario (in place of a file).
+const DICT_LABEL: &str = "scenario dict";
+
+fn py_type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".to_string())
+}
+
+/// The dotted key of `child` in the table at `parent`.
+fn key_path(parent: &str, child: &str) -> String {
+    if parent.is_empty() {
+        child.to_string()
+    } else {
+        format!("{parent}.{child}")
+    }
+}
+
+/// A scenario dict as a TOML table: `str` keys; values `bool`, `int`, `float`, `str`,
+/// `os.PathLike` (as a string), lists or tuples (arrays of values or of tables), NumPy
+/// arrays and scalars (as lists and numbers) and dicts (tables). Errors name the key.
+fn toml_table(d: &Bound<'_, PyDict>, at: &str) -> PyResult<toml::Table> {
+    let mut t = toml::Table::new();
+    for (k, v) in d.iter() {
+        let Ok(k) = k.cast::<PyString>() else {
+            let place = if at.is_empty() {
+                "the scenario dict".to_string()
+            } else {
+                format!("`{at}`")
+            };
+            return Err(PyTypeError::new_err(format!(
+                "{place}: keys must be str, got {} {}",
+                py_type_name(&k),
+                k.repr().map(|r| r.to_string()).unwrap_or_default()
+            )));
+        };
+        let k = k.to_str()?.to_owned();
+        let key = key_path(at, &k);
+        t.insert(k, toml_value(&v, &key)?);
+    }
+    Ok(t)
+}
+
+fn toml_value(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    use toml::Value;
+    let py = v.py();
+    if v.is_none() {
+        return Err(PyTypeError::new_err(format!(
+            "`{key}`: None is not a scenario value (leave the key out for its default)"
+        )));
+    }
+    if v.is_instance_of::<PyBool>() {
+        return Ok(Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return v.extract::<i64>().map(Value::Integer).map_err(|_| {
+            PyValueError::new_err(format!("`{key}`: integer {v} out of the 64-bit range"))
+        });
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(Value::Float(v.extract()?));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(Value::String(s.to_str()?.to_owned()));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        return toml_table(d, key).map(Value::Table);
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut a = Vec::with_capacity(v.len()?);
+        for (i, x) in v.try_iter()?.enumerate() {
+            a.push(toml_value(&x?, &format!("{key}[{i}]"))?);
+        }
+        return Ok(Value::Array(a));
+    }
+    let numpy = py.import("numpy")?;
+    if v.is_instance(&numpy.getattr("ndarray")?)? || v.is_instance(&numpy.getattr("generic")?)? {
+        // NumPy arrays and scalars: as the equivalent Python lists and numbers.
+        return toml_value(&v.call_method0("tolist")?, key);
+    }
+    if v.is_instance(&py.import("os")?.getattr("PathLike")?)? {
+        let p = py.import("os")?.call_method1("fspath", (v,))?;
+        if let Ok(s) = p.cast::<PyString>() {
+            return Ok(Value::String(s.to_str()?.to_owned()));
+        }
+    }
+    Err(PyTypeError::new_err(format!(
+        "`{key}`: expected a bool, int, float, str, list or dict, got {}",
+        py_type_name(v)
+    )))
+}
+
+/// A configuration error of a scenario built from a dict, named after the dict.
+fn dict_err(e: SimError) -> PyErr {
+    match e {
+        SimError::Config { message, .. } => {
+            OrbhlsError::new_err(format!("{DICT_LABEL}: {message}"))
+        }
+        e => sim_err(e),
+    }
 }
 
 /// An optional method name: `None` gives the scenario's default.
-fn method_arg(obj: Option<&Bound<'_, PyAny>>, s: &Scenario) -> PyResult<Method> {
+fn method_arg(
+    obj: Option<&Bound<'_, PyAny>>,
+    s: &Scenario,
+    err: fn(SimError) -> PyErr,
+) -> PyResult<Method> {
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(s.default_method);
     };
@@ -362,7 +483,7 @@ fn method_arg(obj: Option<&Bound<'_, PyAny>>, s: &Scenario) -> PyResult<Method> 
             "method: unknown method {name:?} (m1, m2, m3, p0, p1)"
         ))
     })?;
-    s.check_method(m).map_err(sim_err)?;
+    s.check_method(m).map_err(err)?;
     Ok(m)
 }
 
@@ -396,9 +517,58 @@ impl PyScenario {
     fn from_toml(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
         let path: PathBuf = path_arg(path, "path")?;
         match py.detach(|| scenario::load(&path)) {
-            Ok(s) => Ok(Self { inner: Arc::new(s) }),
+            Ok(s) => Ok(Self {
+                inner: Arc::new(s),
+                from_dict: false,
+            }),
             Err(e) if !path.is_file() => Err(not_found(py, e.to_string())),
             Err(e) => Err(sim_err(e)),
+        }
+    }
+
+    /// Builds a scenario from a dict with the keys of a scenario file (as ``tomllib.load``
+    /// returns them), checked by the same rules; model paths are relative to ``base_dir``
+    /// (default: the current folder).
+    #[staticmethod]
+    #[pyo3(signature = (config, base_dir = None))]
+    fn from_dict(
+        py: Python<'_>,
+        config: &Bound<'_, PyAny>,
+        base_dir: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let d = config.cast::<PyDict>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "config: expected a dict, got {}",
+                py_type_name(config)
+            ))
+        })?;
+        let dir = match base_dir {
+            Some(b) if !b.is_none() => path_arg(b, "base_dir")?,
+            _ => PathBuf::from("."),
+        };
+        if !dir.is_dir() {
+            return Err(PyValueError::new_err(format!(
+                "base_dir: {} is not a folder",
+                dir.display()
+            )));
+        }
+        let table = toml_table(d, "")?;
+        let parsed: ScenarioConfig = toml::Value::Table(table).try_into().map_err(|e| {
+            let msg = e.to_string();
+            OrbhlsError::new_err(format!(
+                "{DICT_LABEL}: {}",
+                msg.trim_end().replace('\n', " ")
+            ))
+        })?;
+        // The models are found relative to `dir`; with no `name` key the scenario is
+        // called "scenario".
+        let path: &Path = &dir.join("scenario");
+        match py.detach(|| scenario::from_config(path, parsed)) {
+            Ok(s) => Ok(Self {
+                inner: Arc::new(s),
+                from_dict: true,
+            }),
+            Err(e) => Err(dict_err(e)),
         }
     }
 
@@ -413,7 +583,8 @@ impl PyScenario {
         seed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = &*self.inner;
-        let method = method_arg(method, s)?;
+        let err = if self.from_dict { dict_err } else { sim_err };
+        let method = method_arg(method, s, err)?;
         let seed = seed_arg(seed)?;
         let mcap = match log {
             Some(p) if !p.is_none() => Some(path_arg(p, "log")?),
@@ -490,10 +661,10 @@ impl PyScenario {
         &self.inner.config.description
     }
 
-    /// The scenario file, as given.
+    /// The scenario file, as given; ``None`` for a scenario built by ``from_dict``.
     #[getter]
-    fn path(&self) -> PathBuf {
-        self.inner.path.clone()
+    fn path(&self) -> Option<PathBuf> {
+        (!self.from_dict).then(|| self.inner.path.clone())
     }
 
     /// The facility kind: ``"fixed_base"``, ``"admittance_vehicle"`` or

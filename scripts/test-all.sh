@@ -49,11 +49,21 @@ venv="$(mktemp -d)/venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet .
-"$venv/bin/python" -m pip install --quiet pytest pin mcap matplotlib
+"$venv/bin/python" -m pip install --quiet pytest pin mcap matplotlib "ruff~=0.17.0"
 "$venv/bin/python" -m pytest -q python/tests
 step "Python example: an HLS loop with the user's OBSW"
 MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"
 
-step "validation report, shortened (the full one: python3 scripts/make_validation.py)"
-"$venv/bin/python" scripts/make_validation.py --quick --out "$(mktemp -d)" > /dev/null
-echo "validation report (quick): done"
+step "Python lint: ruff check and ruff format --check (python/, scripts/)"
+"$venv/bin/ruff" check python scripts
+"$venv/bin/ruff" format --check python scripts
+
+step "validation report: a fresh full run against docs/validation.md"
+fresh="$(mktemp -d)"
+"$venv/bin/python" scripts/make_validation.py --out "$fresh"
+if ! diff -u docs/validation.md "$fresh/validation.md"; then
+  echo "docs/validation.md is not what the code gives now: run python3 scripts/make_validation.py" \
+    "and commit docs/validation.md and docs/validation/" >&2
+  exit 1
+fi
+echo "validation report: docs/validation.md is up to date"

@@ -343,6 +343,10 @@ class Hls:
     def nq(self) -> int:
         """Number of arm joints."""
     @property
+    def vehicle(self) -> bool:
+        """True when the facility is a vehicle (M2, M3, P1 on a vehicle): ``observe`` and
+        ``step`` then need ``vehicle_pose`` and ``vehicle_twist``."""
+    @property
     def base_pose(self) -> _Matrix:
         """Spacecraft pose ``g_b`` (4x4, inertial frame) of the latest observation (``reset``,
         ``observe`` or the observation made by ``step``, i.e. before its advance)."""
@@ -883,18 +887,18 @@ class Supervisor:
         facility: Model,
         ee_frame: str,
         *,
-        position_margin: float = 0.0,
+        position_margin: float = -0.02,
         velocity_scale: float = 1.0,
-        torque_scale: float = 1.0,
-        torque_rate_limit: float = 1e4,
+        torque_scale: float = 1.5,
+        torque_rate_limit: float = 1e5,
         workspace_min: _ArrayLike | None = None,
         workspace_max: _ArrayLike | None = None,
-        vehicle_speed_limit: float = 1.0,
-        vehicle_angular_speed_limit: float = 1.0,
-        vehicle_setpoint_rate_limit: float = 2.0,
-        vehicle_setpoint_angular_rate_limit: float = 2.0,
-        momentum_jump_tol: float = 1.0,
-        max_period: float = 0.01,
+        vehicle_speed_limit: float = 2.0,
+        vehicle_angular_speed_limit: float = 2.0,
+        vehicle_setpoint_rate_limit: float = 4.0,
+        vehicle_setpoint_angular_rate_limit: float = 4.0,
+        momentum_jump_tol: float = 5.0,
+        max_period: float = 0.005,
         damping: _ArrayLike | None = None,
         vehicle_damping: _ArrayLike | None = None,
     ) -> None: ...

@@ -26,7 +26,7 @@ def m1(floating, fixed):
     return orbhls.M1(floating, fixed, TOOL)
 
 
-@pytest.fixture(params=["m1", "m2", "m2-paper", "m3", "p0", "p1"])
+@pytest.fixture(params=["m1", "m2", "m2-paper", "m3", "p0", "p1", "p1-vehicle"])
 def any_hls(request, floating, fixed, vehicle):
     kind = request.param
     if kind == "m1":
@@ -39,12 +39,14 @@ def any_hls(request, floating, fixed, vehicle):
         return orbhls.M3(floating, vehicle, TOOL)
     if kind == "p0":
         return orbhls.P0(floating, fixed, TOOL)
+    if kind == "p1-vehicle":
+        return orbhls.P1(floating, vehicle, TOOL)
     return orbhls.P1(floating, fixed, TOOL, cutoff_hz=5.0, limit_tolerance=0.05)
 
 
 def vehicle_kwargs(hls, g=None, v=None):
     """The vehicle measurement of a vehicle modality (default: at rest at the origin)."""
-    if hls.method not in ("m2", "m3"):
+    if not hls.vehicle:
         return {}
     return {
         "vehicle_pose": np.eye(4) if g is None else g,
@@ -147,7 +149,8 @@ def test_step_return_types(any_hls):
     out = any_hls.step(
         Q0, np.zeros(7), obsw(Q0, np.zeros(7)), f_e=np.ones(6), dt=DT, **vehicle_kwargs(any_hls)
     )
-    if any_hls.method in ("m1", "p0", "p1"):
+    assert any_hls.vehicle == (any_hls.method in ("m2", "m3") or isinstance(out, tuple))
+    if not any_hls.vehicle:
         assert isinstance(out, np.ndarray) and out.shape == (7,)
     elif any_hls.method == "m2":
         tau, wrench = out
@@ -200,8 +203,32 @@ def test_m3_commands_the_advanced_spacecraft(floating, free, fixed, vehicle, rng
     close(twist, V0 + DT * acc[:6], 1e-10)
 
 
+def test_p1_on_a_vehicle_sends_the_spacecraft_of_p1(floating, fixed, vehicle, rng):
+    """P1 simulates the same spacecraft whatever its facility: on a vehicle the set-point it
+    returns is the base that P1 on the fixed-base arm observes next."""
+    g0, qd = random_pose(rng), rng.uniform(-0.3, 0.3, 7)
+    on_arm, on_vehicle = orbhls.P1(floating, fixed, TOOL), orbhls.P1(floating, vehicle, TOOL)
+    assert (on_arm.vehicle, on_vehicle.vehicle) == (False, True)
+    for h in (on_arm, on_vehicle):
+        h.reset(Q0, qd, base_pose=g0, base_twist=V0)
+    for k in range(5):
+        q = Q0 + 0.01 * k * qd
+        tau_hat = obsw(q, qd)
+        on_arm.step(q, qd, tau_hat)
+        _, pose, twist = on_vehicle.step(q, qd, tau_hat, vehicle_pose=g0, vehicle_twist=V0)
+        s = on_arm.observe(q, qd)
+        close(pose, s["base_pose"], 1e-12)
+        close(twist, s["base_twist"], 1e-12)
+    with pytest.raises(orbhls.OrbhlsError, match="dt = -0.001: the time step must be positive"):
+        on_vehicle.step(Q0, qd, obsw(Q0, qd), dt=-DT, vehicle_pose=g0, vehicle_twist=V0)
+
+
 def test_vehicle_measurements_are_required(floating, vehicle):
-    for h in (orbhls.M2(floating, vehicle, TOOL), orbhls.M3(floating, vehicle, TOOL)):
+    for h in (
+        orbhls.M2(floating, vehicle, TOOL),
+        orbhls.M3(floating, vehicle, TOOL),
+        orbhls.P1(floating, vehicle, TOOL),
+    ):
         h.reset(Q0, np.zeros(7))
         with pytest.raises(ValueError, match="vehicle_pose .* and vehicle_twist .* are required"):
             h.observe(Q0, np.zeros(7))

@@ -17,7 +17,10 @@ D = np.array([3.0, 3.0, 2.0, 2.0, 0.5, 0.1, 0.01])
 @pytest.fixture()
 def sup(floating, fixed):
     m1 = orbhls.M1(floating, fixed, TOOL)
-    s = orbhls.Supervisor(m1, floating, fixed, TOOL, damping=D)
+    # The limits these tests are written for: the URDF joint limits and effort limits as they are.
+    s = orbhls.Supervisor(
+        m1, floating, fixed, TOOL, damping=D, position_margin=0.0, torque_scale=1.0
+    )
     s.reset(Q0, np.zeros(7))
     return s
 

@@ -297,6 +297,13 @@ impl PyHls {
         self.nq
     }
 
+    /// True when the facility is a vehicle (M2, M3, P1 on a vehicle): ``observe`` and ``step``
+    /// then need ``vehicle_pose`` and ``vehicle_twist``.
+    #[getter]
+    fn vehicle(&self) -> bool {
+        self.vehicle
+    }
+
     /// Spacecraft pose ``g_b`` (4x4, inertial frame) of the latest observation.
     #[getter]
     fn base_pose<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {

@@ -76,7 +76,17 @@ pub struct OrbitalRobot {
     /// The joint positions the configuration-dependent quantities in `lp` hold.
     configured_at: DVector<f64>,
     configured: bool,
+    /// The inputs the velocity-dependent quantities in `lp` hold, if current.
+    moving_at: Option<(BaseInput, Se3)>,
     state: OrbitalState,
+}
+
+/// The base quantity a velocity stage starts from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BaseInput {
+    MomentumMap(Force),
+    Twist(Motion),
+    LockedVelocity(Motion),
 }
 
 impl OrbitalRobot {
@@ -96,6 +106,7 @@ impl OrbitalRobot {
             with_dm_b: false,
             configured_at: DVector::zeros(n),
             configured: false,
+            moving_at: None,
             state: OrbitalState::new(n),
             model,
         })
@@ -134,6 +145,7 @@ impl OrbitalRobot {
         check_len("q", q, self.model.nq())?;
         if !(self.configured && self.configured_at.as_slice() == q) {
             self.configured = false;
+            self.moving_at = None;
             decouple_dynamics(&self.model, &mut self.data, &mut self.lp, q, None)?;
             self.configured_at.copy_from_slice(q);
             self.configured = true;
@@ -146,6 +158,7 @@ impl OrbitalRobot {
     pub fn external_wrench_at_base(&mut self, q: &[f64], f_e: &Force) -> Result<Force> {
         check_len("q", q, self.model.nq())?;
         self.configured = false;
+        self.moving_at = None;
         poses(&self.model, &mut self.data, q);
         let scratch = self.lp.jgt_fe.as_mut_slice();
         Ok(frame_jacobian_transpose_mul(
@@ -204,29 +217,41 @@ impl<'a> Configured<'a> {
         momentum_map: &Force,
         qd: &[f64],
     ) -> Result<Moving<'a>> {
-        self.velocity_stage(g_b, qd, |lp| set_momentum_map(lp, g_b, momentum_map, qd))
+        let input = BaseInput::MomentumMap(*momentum_map);
+        self.velocity_stage(input, g_b, qd, |lp| {
+            set_momentum_map(lp, g_b, momentum_map, qd)
+        })
     }
 
     /// The velocity stage from the base twist: `μ = V_b + A_l q̇`, `p = M_b μ`,
     /// `𝒥 = Ad_{g_b}^{-T} p`.
     pub fn with_base_twist(self, g_b: &Se3, v_b: &Motion, qd: &[f64]) -> Result<Moving<'a>> {
-        self.velocity_stage(g_b, qd, |lp| set_base_twist(lp, g_b, v_b, qd))
+        let input = BaseInput::Twist(*v_b);
+        self.velocity_stage(input, g_b, qd, |lp| set_base_twist(lp, g_b, v_b, qd))
     }
 
     /// The velocity stage from the locked velocity: `p = M_b μ`, `V_b = μ − A_l q̇`,
     /// `𝒥 = Ad_{g_b}^{-T} p`.
     pub fn with_locked_velocity(self, g_b: &Se3, mu: &Motion, qd: &[f64]) -> Result<Moving<'a>> {
-        self.velocity_stage(g_b, qd, |lp| set_locked_velocity(lp, g_b, mu, qd))
+        let input = BaseInput::LockedVelocity(*mu);
+        self.velocity_stage(input, g_b, qd, |lp| set_locked_velocity(lp, g_b, mu, qd))
     }
 
+    /// Sets the velocity-dependent quantities with `set`, unless they already hold these
+    /// inputs at this configuration.
     fn velocity_stage(
         self,
+        input: BaseInput,
         g_b: &Se3,
         qd: &[f64],
         set: impl FnOnce(&mut LpData),
     ) -> Result<Moving<'a>> {
         let r = self.robot;
         check_len("qd", qd, r.model.nq())?;
+        if r.moving_at == Some((input, *g_b)) && r.state.qd.as_slice() == qd {
+            return Ok(Moving { robot: r });
+        }
+        r.moving_at = None;
         set(&mut r.lp);
         if r.with_dm_b {
             r.lp.dm_b = locked_inertia_derivative_after_composites(&r.model, &mut r.data, qd);
@@ -238,6 +263,7 @@ impl<'a> Configured<'a> {
         s.momentum_map = r.lp.momentum_map;
         s.q.copy_from(&r.configured_at);
         s.qd.copy_from_slice(qd);
+        r.moving_at = Some((input, *g_b));
         Ok(Moving { robot: r })
     }
 }
@@ -399,6 +425,35 @@ mod tests {
             .unwrap();
         let dv = (back.state().v_b - v_b).to_vec6().norm();
         assert!(dv < 1e-12, "V_b from 𝒥 differs by {dv}");
+    }
+
+    #[test]
+    fn a_velocity_stage_is_redone_whenever_one_of_its_inputs_changes() {
+        let q = [0.3, -0.2, 0.4, -0.9, 0.5, 0.3, -0.6];
+        let qd = [0.2, -0.1, 0.3, 0.05, -0.2, 0.1, 0.4];
+        let g = Se3::identity();
+        let v1 = Motion::new(Vec3::new(0.01, 0.0, 0.0), Vec3::zeros());
+        let v2 = Motion::new(Vec3::new(0.0, 0.02, 0.0), Vec3::zeros());
+        let mut r = OrbitalRobot::new(&orbital(), "tool").unwrap();
+        let fresh = |g: &Se3, v: &Motion, qd: &[f64]| {
+            let mut f = OrbitalRobot::new(&orbital(), "tool").unwrap();
+            let m = f.configure(&q).unwrap().with_base_twist(g, v, qd).unwrap();
+            m.state().clone()
+        };
+        let qd2 = [0.0; 7];
+        let g2 = Se3::from_translation(Vec3::new(1.0, 0.0, 0.0));
+        for (g, v, qd) in [
+            (&g, &v1, &qd[..]),
+            (&g, &v1, &qd[..]),
+            (&g, &v2, &qd[..]),
+            (&g, &v2, &qd2[..]),
+            (&g2, &v2, &qd2[..]),
+            (&g, &v1, &qd[..]),
+        ] {
+            let want = fresh(g, v, qd);
+            let got = r.configure(&q).unwrap().with_base_twist(g, v, qd).unwrap();
+            assert_eq!(got.state(), &want);
+        }
     }
 
     #[test]

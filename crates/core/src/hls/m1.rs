@@ -6,9 +6,10 @@
 
 use crate::error::Result;
 use crate::hls::facility::FixedFacility;
+use crate::hls::spacecraft::MomentumSpacecraft;
 use crate::hls::{
     orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
-    HlsConfig, Method, OrbitalRobot, OrbitalState, Validator,
+    HlsConfig, Method, OrbitalState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
@@ -17,9 +18,8 @@ use crate::validate::check_facility_command;
 /// The M1 modality.
 #[derive(Clone, Debug)]
 pub struct M1 {
-    orb: OrbitalRobot,
+    sim: MomentumSpacecraft,
     facility: FixedFacility,
-    spacecraft: SpacecraftState,
     validator: Validator,
     cmd: FacilityCommand,
 }
@@ -34,15 +34,14 @@ impl M1 {
         Ok(Self {
             validator: config.validator(ogfm, false),
             facility,
-            spacecraft: SpacecraftState::default(),
             cmd: FacilityCommand::new(orb.nq()),
-            orb,
+            sim: MomentumSpacecraft::new(orb),
         })
     }
 
     /// The simulated spacecraft state `(g_b, 𝒥)` (already advanced by the last step).
     pub fn spacecraft(&self) -> &SpacecraftState {
-        &self.spacecraft
+        &self.sim.state
     }
 }
 
@@ -56,40 +55,28 @@ impl Hls for M1 {
     }
 
     fn state(&self) -> &OrbitalState {
-        self.orb.state()
+        self.sim.orb.state()
     }
 
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
-        let moving = self
-            .orb
-            .configure(r.q)?
-            .with_base_twist(r.g_b, r.v_b, r.qd)?;
-        self.spacecraft = SpacecraftState {
-            g_b: *r.g_b,
-            momentum_map: moving.lp().momentum_map,
-        };
-        Ok(())
+        self.sim.reset(&r)
     }
 
     fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
-        let (m, sc) = (m.get(), &self.spacecraft);
-        self.orb
-            .configure(m.q)?
-            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?;
-        Ok(self.orb.state())
+        self.sim.at(m.get())?;
+        Ok(self.sim.orb.state())
     }
 
     fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
-        let (m, c, sc) = (p.measurement().get(), p.command(), &self.spacecraft);
+        let (m, c) = (p.measurement().get(), p.command());
         let orb = self
-            .orb
-            .configure(m.q)?
-            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?
+            .sim
+            .at(m)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
         self.facility.torques(&orb, m, self.cmd.tau.as_mut_slice());
         check_facility_command(&self.cmd)?;
-        let w_b = orb.base_wrench(&c.f_b_hat);
-        integrate_momentum_map(&mut self.spacecraft, &orb.lp().v_b, &w_b, p.dt());
+        let (v_b, w_b) = (orb.lp().v_b, orb.base_wrench(&c.f_b_hat));
+        integrate_momentum_map(&mut self.sim.state, &v_b, &w_b, p.dt());
         Ok(&self.cmd)
     }
 }

@@ -10,9 +10,10 @@
 
 use crate::error::{Error, Result};
 use crate::hls::facility::VehicleFacility;
+use crate::hls::spacecraft::MomentumSpacecraft;
 use crate::hls::{
     orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
-    HlsConfig, Method, OrbitalRobot, OrbitalState, Validator,
+    HlsConfig, Method, OrbitalState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
@@ -22,9 +23,8 @@ use crate::validate::check_facility_command;
 /// The M3 modality.
 #[derive(Clone, Debug)]
 pub struct M3 {
-    orb: OrbitalRobot,
+    sim: MomentumSpacecraft,
     facility: VehicleFacility,
-    spacecraft: SpacecraftState,
     validator: Validator,
     cmd: FacilityCommand,
 }
@@ -39,15 +39,14 @@ impl M3 {
         Ok(Self {
             validator: config.validator(vm, true),
             facility,
-            spacecraft: SpacecraftState::default(),
             cmd: FacilityCommand::new(orb.nq()),
-            orb,
+            sim: MomentumSpacecraft::new(orb),
         })
     }
 
     /// The simulated spacecraft state `(g_b, 𝒥)` (already advanced by the last step).
     pub fn spacecraft(&self) -> &SpacecraftState {
-        &self.spacecraft
+        &self.sim.state
     }
 }
 
@@ -61,39 +60,27 @@ impl Hls for M3 {
     }
 
     fn state(&self) -> &OrbitalState {
-        self.orb.state()
+        self.sim.orb.state()
     }
 
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
-        let moving = self
-            .orb
-            .configure(r.q)?
-            .with_base_twist(r.g_b, r.v_b, r.qd)?;
-        self.spacecraft = SpacecraftState {
-            g_b: *r.g_b,
-            momentum_map: moving.lp().momentum_map,
-        };
+        self.sim.reset(&r)?;
         self.cmd.vehicle_pose = *r.g_b;
         self.cmd.vehicle_twist = *r.v_b;
         Ok(())
     }
 
     fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
-        let (m, sc) = (m.get(), &self.spacecraft);
-        self.orb
-            .configure(m.q)?
-            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?;
-        Ok(self.orb.state())
+        self.sim.at(m.get())?;
+        Ok(self.sim.orb.state())
     }
 
     fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
         let (m, c, dt) = (p.measurement().get(), p.command(), p.dt());
         let vehicle = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
-        let sc = &self.spacecraft;
         let orb = self
-            .orb
-            .configure(m.q)?
-            .with_momentum_map(&sc.g_b, &sc.momentum_map, m.qd)?
+            .sim
+            .at(m)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
         let lp = orb.lp();
         let mut unused = Force::zero();
@@ -105,12 +92,13 @@ impl Hls for M3 {
             &mut unused,
             self.cmd.tau.as_mut_slice(),
         )?;
-        let mut next = self.spacecraft;
-        integrate_momentum_map(&mut next, &lp.v_b, &orb.base_wrench(&c.f_b_hat), dt);
+        let (v_b, vdot_b, w_b) = (lp.v_b, lp.vdot_b, orb.base_wrench(&c.f_b_hat));
+        let mut next = self.sim.state;
+        integrate_momentum_map(&mut next, &v_b, &w_b, dt);
         self.cmd.vehicle_pose = next.g_b;
-        self.cmd.vehicle_twist = lp.v_b + lp.vdot_b * dt;
+        self.cmd.vehicle_twist = v_b + vdot_b * dt;
         check_facility_command(&self.cmd)?;
-        self.spacecraft = next;
+        self.sim.state = next;
         Ok(&self.cmd)
     }
 }

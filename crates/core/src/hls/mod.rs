@@ -25,6 +25,7 @@ mod low_pass;
 mod m1;
 mod m2;
 mod m3;
+mod spacecraft;
 
 pub use baselines::{Baseline, BaselineKind};
 pub use checked::{CheckedMeasurement, CheckedPeriod, CheckedReset};

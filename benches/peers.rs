@@ -85,7 +85,7 @@ fn reference_line(out: &mut String, label: &str, name: &str, k: usize, values: &
 
 /// Writes the outputs of every operation on every state of `model` (gravity `(0, 0, -g)`).
 fn reference_model(out: &mut String, label: &str, model: &Model, g: f64) {
-    let model = model.clone().with_gravity(Vec3::new(0.0, 0.0, -g));
+    let model = model.clone().with_gravity(Vec3::new(0.0, 0.0, -g)).unwrap();
     let s = states(model.nq(), model.base_dofs());
     let mut data = Data::new(&model);
     let tool = model.frame_id("tool").unwrap();
@@ -109,7 +109,7 @@ fn reference_model(out: &mut String, label: &str, model: &Model, g: f64) {
 /// Writes the OGFM torques of 64 successive M1 steps (one per state, the timed loop's inputs)
 /// from a spacecraft at rest at the origin, the OGFM under gravity `(0, 0, -g)`.
 fn reference_m1(out: &mut String, floating: &Model, fixed: &Model, g: f64) {
-    let fixed = fixed.clone().with_gravity(Vec3::new(0.0, 0.0, -g));
+    let fixed = fixed.clone().with_gravity(Vec3::new(0.0, 0.0, -g)).unwrap();
     let mut m1 = M1::new(floating, &fixed, "tool", HlsConfig::default()).unwrap();
     let s = states(7, 0);
     m1.reset(&s[0].q, &s[0].v, &Se3::identity(), &Motion::zero())

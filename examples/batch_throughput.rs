@@ -38,7 +38,7 @@ fn states(model: &Model, n: usize) -> States {
     };
     for k in 0..n {
         let k = k as f64;
-        for (i, lim) in model.limits.iter().enumerate() {
+        for (i, lim) in model.limits().iter().enumerate() {
             let i = i as f64;
             s.q.push(0.9 * lim.upper * (0.7 * k + 1.3 * i).sin());
         }

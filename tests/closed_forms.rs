@@ -469,7 +469,7 @@ fn torque_free_rk4_conserves_angular_momentum_and_energy() {
 fn free_body_falls_freely_under_gravity() {
     let body = Body::asymmetric(Vector3::zeros());
     let g = Vector3::new(0.0, 0.0, -G0);
-    let model = body.model(Vector3::zeros()).with_gravity(g);
+    let model = body.model(Vector3::zeros()).with_gravity(g).unwrap();
     let mut data = Data::new(&model);
     let i_inv = body.i_c.try_inverse().unwrap();
     let mut rng = Lcg(5);

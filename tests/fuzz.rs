@@ -294,7 +294,7 @@ proptest! {
     #[test]
     fn supervisor_always_returns_a_finite_command_within_limits(periods in prop::collection::vec(period(), 1..5)) {
         let (orbital, ogfm, vm) = (orbital_lwr4(), lwr4(), orbital_lwr4());
-        let effort: Vec<f64> = ogfm.limits.iter().map(|l| l.effort).collect();
+        let effort: Vec<f64> = ogfm.limits().iter().map(|l| l.effort).collect();
         let cfg = HlsConfig::default();
         let mut sups: Vec<Box<Driver>> = Vec::new();
         let mut m1 = Supervisor::new(M1::new(&orbital, &ogfm, "tool", cfg).unwrap(), &orbital, &ogfm, "tool", SafetyConfig::default()).unwrap();

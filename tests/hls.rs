@@ -74,7 +74,7 @@ fn plant_period(plant: &Model, data: &mut Data, z: &mut Vec<f64>, tau: &[f64], t
 
 /// The reference orbital robot with the OBSW at 1 kHz (zero-order hold), z = [q; V_b; q̇].
 fn reference_zoh(steps: usize) -> Vec<(Se3, Vec<f64>, Vec<f64>, Motion)> {
-    let orbital = orbital_lwr4().with_gravity(Vec3::zeros());
+    let orbital = orbital_lwr4().with_gravity(Vec3::zeros()).unwrap();
     let tool = orbital.frame_id("tool").unwrap();
     let mut data = Data::new(&orbital);
     let mut g = Se3::identity();
@@ -176,10 +176,13 @@ fn m1_at_1khz_zoh_tracks_the_reference_within_stated_bound() {
     let steps = 2000;
     let reference = reference_zoh(steps);
     let orbital = orbital_lwr4();
-    let mut longer = lwr4();
-    for x in longer.placements.iter_mut().skip(2) {
-        x.trans *= 1.2;
+    let mut longer = lwr4().edit();
+    for (i, x) in lwr4().placements().iter().enumerate().skip(2) {
+        longer
+            .set_placement(i, Se3::new(x.rot, x.trans * 1.2))
+            .unwrap();
     }
+    let longer = longer.build().unwrap();
     assert!(!orbital.same_kinematics(&longer) && orbital.same_kinematics(&lwr4()));
     for (label, plant) in [
         ("same arm", lwr4()),
@@ -218,15 +221,17 @@ fn m1_at_1khz_zoh_tracks_the_reference_within_stated_bound() {
 
 /// The LWR-4 with masses, centres of mass and inertias changed by up to ±40 %.
 fn perturbed_lwr4() -> Model {
-    let mut m = lwr4();
+    let m = lwr4();
+    let mut e = m.clone().edit();
     let factors = [1.4, 0.6, 1.25, 0.75, 1.35, 0.65, 1.2, 0.8];
-    for (i, inertia) in m.inertias.iter_mut().enumerate().skip(1) {
+    for (i, inertia) in m.inertias().iter().enumerate().skip(1) {
         let f = factors[i % factors.len()];
         let com = inertia.com().component_mul(&Vec3::new(f, 2.0 - f, f));
-        *inertia =
-            orbhls::Inertia::from_com(inertia.mass * f, com, inertia.inertia_at_com() * (2.0 - f));
+        let ic = inertia.inertia_at_com() * (2.0 - f);
+        e.set_inertia(i, orbhls::Inertia::from_com(inertia.mass * f, com, ic))
+            .unwrap();
     }
-    m
+    e.build().unwrap()
 }
 
 fn momentum_deviation(states: &[OrbitalState], until: usize) -> f64 {

@@ -146,7 +146,7 @@ proptest! {
 
     #[test]
     fn free_floating_robot_conserves_momentum_and_energy(seed in any::<u64>(), n in 1usize..=8) {
-        let model = random_model(seed, n, true).with_gravity(Default::default());
+        let model = random_model(seed, n, true).with_gravity(Default::default()).unwrap();
         let mut data = Data::new(&model);
         let (q0, v0, _, g0) = state(&model, seed);
         let invariants = |data: &mut Data, g: &Se3, q: &[f64], v: &[f64]| {

@@ -19,7 +19,7 @@ fn momentum_rate(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]
     let v_b = Motion::from_slice(&v[..6]);
     let mut p_dot = Force::zero();
     for i in 0..model.nbodies() {
-        let inertia = &model.inertias[i];
+        let inertia = &model.inertias()[i];
         let w = data.v[i] - data.o_m_i[i].act_inv_motion(&v_b);
         let body = inertia.apply(&data.a[i]) - w.ad_transpose(&inertia.apply(&data.v[i]));
         p_dot += data.o_m_i[i].act_force(&body);
@@ -32,7 +32,7 @@ proptest! {
 
     #[test]
     fn lp_form_agrees_with_hamel_form(seed in any::<u64>(), n in 1usize..=12) {
-        let model = random_model(seed, n, true).with_gravity(Default::default());
+        let model = random_model(seed, n, true).with_gravity(Default::default()).unwrap();
         let mut data = Data::new(&model);
         let mut lp = LpData::new(&model).unwrap();
         let mut rng = Rng(seed ^ 0xA5A5);

@@ -55,7 +55,7 @@ fn algorithms_allocate_nothing_after_data_is_built() {
         // The counter itself works: a Vec allocates.
         assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
         let n = allocations(|| run_all(&model, &mut data, &q, &v, &a));
-        assert_eq!(n, 0, "{}: {n} allocations in the algorithms", model.name);
+        assert_eq!(n, 0, "{}: {n} allocations in the algorithms", model.name());
     }
 }
 

@@ -145,7 +145,7 @@ fn fixed_base_lwr4_matches_pinocchio() {
         .iter()
         .map(|s| s.as_str().unwrap().to_string())
         .collect();
-    assert_eq!(model.joint_names, names);
+    assert_eq!(model.joint_names(), names);
     let cases = fx["cases"]["fixed"].as_array().unwrap();
     assert!(cases.len() >= 10);
     for case in cases {

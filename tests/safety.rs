@@ -169,7 +169,7 @@ fn gravity_hold(q: &[f64], qd: &[f64]) -> Vec<f64> {
 /// The safe command is the gravity hold at the measurement, finite and within the limits.
 fn assert_gravity_hold(o: &Outcome) {
     let want = gravity_hold(&o.q, &o.qd);
-    let limits = lwr4().limits;
+    let limits = lwr4().limits().to_vec();
     for i in 0..7 {
         let got = o.cmd.tau[i];
         assert!(got.is_finite());
@@ -293,7 +293,7 @@ fn nan_in_measured_velocity_holds_against_gravity() {
 fn joint_position_beyond_the_margin_latches_and_clears_once_back() {
     let mut l = Loop::new(config());
     l.run(50);
-    let upper = lwr4().limits[1].upper;
+    let upper = lwr4().limits()[1].upper;
     let o = l.tick(|i| i.q[1] = upper - 0.01);
     match o.fault.as_ref().unwrap() {
         Fault::Limit {
@@ -328,7 +328,7 @@ fn joint_velocity_beyond_its_limit() {
     };
     let mut l = Loop::new(cfg);
     l.run(50);
-    let vmax = lwr4().limits[3].velocity;
+    let vmax = lwr4().limits()[3].velocity;
     let o = l.tick(|i| i.qd[3] = -vmax - 0.1);
     match o.fault.as_ref().unwrap() {
         Fault::Limit {

@@ -164,22 +164,25 @@ fn errors(run: &[Sample], reference: &[Sample]) -> [f64; 5] {
 
 /// The LWR-4 with each link's mass, centre of mass and inertia changed by up to ±40 %.
 fn perturbed_lwr4() -> Model {
-    let mut m = lwr4();
+    let m = lwr4();
+    let mut e = m.clone().edit();
     let factors = [1.4, 0.6, 1.25, 0.75, 1.35, 0.65, 1.2, 0.8];
-    for (i, inertia) in m.inertias.iter_mut().enumerate().skip(1) {
+    for (i, inertia) in m.inertias().iter().enumerate().skip(1) {
         let f = factors[i % factors.len()];
         let com = inertia.com().component_mul(&Vec3::new(f, 2.0 - f, f));
-        *inertia = Inertia::from_com(inertia.mass * f, com, inertia.inertia_at_com() * (2.0 - f));
+        let ic = inertia.inertia_at_com() * (2.0 - f);
+        e.set_inertia(i, Inertia::from_com(inertia.mass * f, com, ic))
+            .unwrap();
     }
-    m
+    e.build().unwrap()
 }
 
 #[test]
 fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
-    let orbital = orbital_lwr4().with_gravity(Vec3::zeros());
+    let orbital = orbital_lwr4().with_gravity(Vec3::zeros()).unwrap();
     let ogfm = perturbed_lwr4();
     assert!(
-        (ogfm.inertias[1].mass / lwr4().inertias[1].mass - 0.6).abs() < 1e-12,
+        (ogfm.inertias()[1].mass / lwr4().inertias()[1].mass - 0.6).abs() < 1e-12,
         "the OGFM must differ"
     );
     let reference = reference(&orbital);
@@ -257,11 +260,15 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
 /// The LWR-4 on a vehicle body (floating, lab gravity): `vehicle = None` keeps the orbital
 /// robot's spacecraft (identical locked inertia), otherwise the given body replaces it.
 fn vehicle_manipulator(vehicle: Option<Inertia>) -> Model {
-    let mut vm = orbital_lwr4();
-    if let Some(body) = vehicle {
-        vm.inertias[0] = body + lwr4().inertias[0];
+    let vm = orbital_lwr4();
+    match vehicle {
+        Some(body) => {
+            let mut e = vm.edit();
+            e.set_inertia(0, body + lwr4().inertias()[0]).unwrap();
+            e.build().unwrap()
+        }
+        None => vm,
     }
-    vm
 }
 
 /// A vehicle-manipulator under M2 with `map`, z = [q; V̄_b; q̇] (lab gravity on).
@@ -359,7 +366,7 @@ fn small_vehicle() -> Inertia {
 
 #[test]
 fn theorem2_paper_map_with_identical_locked_inertia_keeps_pose_and_locked_velocity() {
-    let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()));
+    let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()).unwrap());
     let run = run_m2(&vehicle_manipulator(None), VehicleMap::Paper, &reference);
     let e = errors(&run, &reference);
     assert!(
@@ -373,7 +380,7 @@ fn theorem2_paper_map_with_identical_locked_inertia_keeps_pose_and_locked_veloci
 
 #[test]
 fn theorem2_gap_paper_map_keeps_mu_not_pose_general_map_keeps_both() {
-    let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()));
+    let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()).unwrap());
     let vm = vehicle_manipulator(Some(small_vehicle()));
     let paper = errors(&run_m2(&vm, VehicleMap::Paper, &reference), &reference);
     assert!(paper[4] < 1e-6, "paper map keeps μ: {:e}", paper[4]);

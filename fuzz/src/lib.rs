@@ -76,8 +76,8 @@ fn run_algorithms(model: &Model) {
         if model.is_floating() {
             let _ = momentum(model, &mut data, &q, &v);
         }
-        for f in 0..model.frames.len().min(4) {
-            if let Ok(id) = model.frame_id(&model.frames[f].name) {
+        for f in 0..model.frames().len().min(4) {
+            if let Ok(id) = model.frame_id(&model.frames()[f].name) {
                 let _ = frame_jacobian(model, &mut data, &q, id);
             }
         }
@@ -518,7 +518,7 @@ pub fn supervisor(data: &[u8]) -> usize {
 /// ends the input. Returns the number of periods without a latched fault.
 fn supervise<H: Hls>(hls: H, facility: &Model, config: SafetyConfig, periods: &[Period]) -> usize {
     let limits: Vec<f64> = facility
-        .limits
+        .limits()
         .iter()
         .map(|l| l.effort * config.torque_scale)
         .collect();

@@ -65,7 +65,7 @@ impl Data {
         Self {
             li_m_i: vec![Se3::identity(); nb],
             o_m_i: vec![Se3::identity(); nb],
-            o_m_f: vec![Se3::identity(); model.frames.len()],
+            o_m_f: vec![Se3::identity(); model.frames().len()],
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],

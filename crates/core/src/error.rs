@@ -44,7 +44,7 @@ pub enum Error {
     /// A NaN or infinite number in a model description.
     #[error("{element} '{name}': non-finite number in {field}")]
     NonFiniteModel {
-        /// "link" or "joint".
+        /// "link", "joint" or "model".
         element: &'static str,
         /// Its name.
         name: String,
@@ -69,6 +69,17 @@ pub enum Error {
         kind: &'static str,
         /// The name asked for.
         name: String,
+    },
+    /// A body or joint index that the model does not have (or, for a joint placement, the
+    /// root, which has no joint).
+    #[error("{kind} index {index} is out of range (the model has {count})")]
+    IndexOutOfRange {
+        /// "body", "joint" or "moving body".
+        kind: &'static str,
+        /// The index given.
+        index: usize,
+        /// How many the model has.
+        count: usize,
     },
     /// A frame index that the model does not have.
     #[error("frame index {0} is out of range")]

@@ -286,7 +286,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(
-            m.limits[0],
+            m.limits()[0],
             JointLimits {
                 lower: -1.0,
                 upper: 1.0,
@@ -295,7 +295,7 @@ mod tests {
             }
         );
         let c = model_from_urdf_str(&two_links("continuous", ""), Root::Floating).unwrap();
-        assert_eq!(c.limits[0].upper, f64::INFINITY);
+        assert_eq!(c.limits()[0].upper, f64::INFINITY);
         assert_eq!(c.nv(), 7);
     }
 }

@@ -68,7 +68,12 @@ impl PyModel {
     pub(crate) fn frame(&self, frame: &Bound<'_, PyAny>) -> PyResult<FrameId> {
         let name = str_arg(frame, "frame")?;
         self.model.frame_id(&name).map_err(|e| {
-            let known: Vec<&str> = self.model.frames.iter().map(|f| f.name.as_str()).collect();
+            let known: Vec<&str> = self
+                .model
+                .frames()
+                .iter()
+                .map(|f| f.name.as_str())
+                .collect();
             OrbhlsError::new_err(format!("{e} (known frames: {})", known.join(", ")))
         })
     }
@@ -161,14 +166,15 @@ impl PyModel {
         let model = py
             .detach(|| model_from_urdf_file(&path, root))
             .map_err(core_err)?
-            .with_gravity(Vec3::new(g[0], g[1], g[2]));
+            .with_gravity(Vec3::new(g[0], g[1], g[2]))
+            .map_err(core_err)?;
         Self::new(model)
     }
 
     /// The robot's name (from the URDF).
     #[getter]
     fn name(&self) -> &str {
-        &self.model.name
+        self.model.name()
     }
 
     /// Number of joint coordinates (movable joints).
@@ -192,46 +198,46 @@ impl PyModel {
     /// Names of the movable joints, in the order of ``q``.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.model.joint_names.clone()
+        self.model.joint_names().to_vec()
     }
 
     /// Names of every frame: each URDF link, plus extra named frames.
     #[getter]
     fn frame_names(&self) -> Vec<String> {
-        self.model.frames.iter().map(|f| f.name.clone()).collect()
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
     }
 
     /// Gravity in the world frame (m/s^2), shape (3,).
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_out(py, self.model.gravity.as_slice())
+        vec_out(py, self.model.gravity().as_slice())
     }
 
     /// Lower position limits (rad or m), shape (nq,); ``-inf`` where none is given.
     #[getter]
     fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let x: Vec<f64> = self.model.limits.iter().map(|l| l.lower).collect();
+        let x: Vec<f64> = self.model.limits().iter().map(|l| l.lower).collect();
         vec_out(py, &x)
     }
 
     /// Upper position limits (rad or m), shape (nq,); ``inf`` where none is given.
     #[getter]
     fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let x: Vec<f64> = self.model.limits.iter().map(|l| l.upper).collect();
+        let x: Vec<f64> = self.model.limits().iter().map(|l| l.upper).collect();
         vec_out(py, &x)
     }
 
     /// Velocity limits (rad/s or m/s), shape (nq,); ``inf`` where none is given.
     #[getter]
     fn velocity_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let x: Vec<f64> = self.model.limits.iter().map(|l| l.velocity).collect();
+        let x: Vec<f64> = self.model.limits().iter().map(|l| l.velocity).collect();
         vec_out(py, &x)
     }
 
     /// Effort limits (N m or N), shape (nq,); ``inf`` where none is given.
     #[getter]
     fn effort_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let x: Vec<f64> = self.model.limits.iter().map(|l| l.effort).collect();
+        let x: Vec<f64> = self.model.limits().iter().map(|l| l.effort).collect();
         vec_out(py, &x)
     }
 
@@ -515,7 +521,7 @@ impl PyModel {
     fn __repr__(&self) -> String {
         format!(
             "Model(name={:?}, {}, nq={}, nv={})",
-            self.model.name,
+            self.model.name(),
             if self.model.is_floating() {
                 "floating"
             } else {

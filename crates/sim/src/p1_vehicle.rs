@@ -50,7 +50,7 @@ impl P1Vehicle {
         if orbital.nq() != vm.nq() {
             return Err(Error::ModelMismatch("different joint counts"));
         }
-        let orb = orbital.clone().with_gravity(Vec3::zeros());
+        let orb = orbital.clone().with_gravity(Vec3::zeros())?;
         let n = orb.nq();
         Ok(Self {
             orb_ee: orb.frame_id(ee_frame)?,
@@ -92,7 +92,7 @@ impl P1Vehicle {
         check_finite("q", m.q)?;
         check_finite("qd", m.qd)?;
         let tol = self.config.limit_tolerance;
-        for (i, (&q, l)) in m.q.iter().zip(&self.vm.limits).enumerate() {
+        for (i, (&q, l)) in m.q.iter().zip(self.vm.limits()).enumerate() {
             if q < l.lower - tol || q > l.upper + tol {
                 return Err(Error::JointLimit {
                     index: i,

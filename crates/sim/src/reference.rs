@@ -41,7 +41,7 @@ impl Reference {
         v_b0: &Motion,
         substeps: usize,
     ) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let model = orbital.clone().with_gravity(Vec3::zeros())?;
         let ee = model.frame_id(ee_frame)?;
         let n = model.nq();
         let arm = Arm::new(model.clone(), ee, Friction::none(n));

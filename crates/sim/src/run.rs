@@ -91,7 +91,7 @@ struct FacilityMomentum {
 
 impl FacilityMomentum {
     fn new(orbital: &Model, ee: &str) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let model = orbital.clone().with_gravity(Vec3::zeros())?;
         Ok(Self {
             ee: model.frame_id(ee)?,
             data: Data::new(&model),

@@ -60,7 +60,7 @@ fn advance(p: &mut dyn Plant, steps: usize, dt: f64, cmd: &Actuation) {
 #[test]
 fn fixed_base_conserves_energy_without_friction_and_input() {
     for gravity in [Vec3::zeros(), Vec3::new(0.0, 0.0, -9.81)] {
-        let model = lwr4(Root::Fixed).with_gravity(gravity);
+        let model = lwr4(Root::Fixed).with_gravity(gravity).unwrap();
         let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, 4);
         let e0 = energy(&model, &Q0, &QD0, &Se3::identity());
         advance(&mut p, 1000, 1e-3, &Actuation::new(7, Se3::identity()));
@@ -75,12 +75,16 @@ fn fixed_base_conserves_energy_without_friction_and_input() {
 
 #[test]
 fn impedance_vehicle_conserves_energy_and_momentum_map_in_free_fall() {
-    let mut model = lwr4(Root::Floating).with_gravity(Vec3::zeros());
-    model.inertias[0] += orbhls_core::Inertia::from_com(
+    let model = lwr4(Root::Floating).with_gravity(Vec3::zeros()).unwrap();
+    let vehicle = orbhls_core::Inertia::from_com(
         20.0,
         Vec3::new(0.0, 0.0, -0.15),
         orbhls_core::spatial::Mat3::from_diagonal(&Vec3::new(0.4, 0.5, 0.3)),
     );
+    let root = model.inertias()[0] + vehicle;
+    let mut edit = model.edit();
+    edit.set_inertia(0, root).unwrap();
+    let model = edit.build().unwrap();
     let g0 = Se3::from_xyz_rpy([0.1, -0.2, 1.0], [0.2, -0.1, 0.4]);
     let v0 = Motion::new(Vec3::new(0.05, -0.02, 0.01), Vec3::new(0.1, 0.2, -0.1));
     let mut p = ImpedanceVehicle::new(arm(model.clone()), g0, &v0, &Q0, &QD0, 4);
@@ -120,7 +124,7 @@ fn servo(delay_cycles: usize, period: f64) -> ServoParams {
 
 #[test]
 fn admittance_vehicle_holding_still_leaves_the_arm_conservative() {
-    let model = lwr4(Root::Floating).with_gravity(Vec3::zeros());
+    let model = lwr4(Root::Floating).with_gravity(Vec3::zeros()).unwrap();
     let g0 = Se3::from_xyz_rpy([0.0, 0.0, 1.2], [0.0, 0.0, 0.5]);
     let mut p = AdmittanceVehicle::new(arm(model.clone()), servo(2, 4e-3), g0, &Q0, &QD0, 4);
     let mut v = vec![0.0; 6];
@@ -193,7 +197,8 @@ fn fixed_base_accelerations_satisfy_inverse_dynamics() {
             inertia: 0.2,
             gravity: 0.01,
         },
-    );
+    )
+    .unwrap();
     let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, 1);
     let mut cmd = Actuation::new(7, Se3::identity());
     cmd.tau = vec![5.0, -20.0, 3.0, 8.0, -1.0, 0.5, 0.05];

@@ -455,7 +455,7 @@ fn assert_safe_command(s: &Scenario, p: &Period, hold: Se3) {
     let off = facility.base_dofs();
     for i in 0..m.q.len() {
         let qd = if m.qd[i].is_finite() { m.qd[i] } else { 0.0 };
-        let e = facility.limits[i].effort * c.safety.torque_scale;
+        let e = facility.limits()[i].effort * c.safety.torque_scale;
         let want = (data.tau[off + i] - DEFAULT_DAMPING * qd).clamp(-e, e);
         assert!(
             (p.tau[i] - want).abs() <= 1e-12,
@@ -574,7 +574,7 @@ fn class_joint_position_beyond_its_limit() {
     let margin = s.config.safety.position_margin;
     assert_eq!(got.index, Some(1));
     assert_eq!(got.value, q);
-    assert_eq!(got.limit, s.facility.limits[1].upper - margin);
+    assert_eq!(got.limit, s.facility.limits()[1].upper - margin);
 }
 
 #[test]
@@ -585,7 +585,7 @@ fn class_joint_velocity_beyond_its_limit() {
     let qd = periods[100].given.qd[2];
     assert_eq!(got.index, Some(2));
     assert_eq!(got.value, qd);
-    assert_eq!(got.limit, -s.facility.limits[2].velocity);
+    assert_eq!(got.limit, -s.facility.limits()[2].velocity);
     assert!(qd < got.limit);
 }
 
@@ -595,7 +595,7 @@ fn class_torque_beyond_the_effort_limit() {
     let s = class_scenario(LWR4, 0.15, |_| {}, f);
     let (got, _) = faulted_run(&s, Method::M1, "effort", "tau");
     assert_eq!(got.index, Some(1));
-    assert_eq!(got.limit, s.facility.limits[1].effort * 1.5);
+    assert_eq!(got.limit, s.facility.limits()[1].effort * 1.5);
     assert!(got.value > got.limit);
 }
 
@@ -613,7 +613,7 @@ fn class_torque_rate_beyond_its_limit() {
     assert!(free.summary.faults.is_empty(), "{:?}", free.summary.faults);
     let (a, b) = (&free.periods[99].tau, &free.periods[100].tau);
     assert_eq!(got.value, (b[0] - a[0]) / s.config.dt);
-    assert!(b[0].abs() < s.facility.limits[0].effort);
+    assert!(b[0].abs() < s.facility.limits()[0].effort);
 }
 
 #[test]

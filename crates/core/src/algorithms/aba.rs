@@ -33,16 +33,16 @@ pub fn aba(
 fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) {
     let nb = model.nbodies();
     for i in 0..nb {
-        let inertia = &model.inertias[i];
+        let inertia = &model.inertias()[i];
         data.ia[i] = inertia.to_matrix();
         data.pa[i] = data.v[i].cross_force(&inertia.apply(&data.v[i])).to_vec6();
         if i > 0 {
-            let s = model.joints[i].subspace();
+            let s = model.joints()[i].subspace();
             data.c[i] = data.v[i].cross_motion(&(s * v[model.v_index(i)]));
         }
     }
     for i in (1..nb).rev() {
-        let s = model.joints[i].subspace().to_vec6();
+        let s = model.joints()[i].subspace().to_vec6();
         let u = data.ia[i] * s;
         let d = s.dot(&u);
         let uu = tau[model.v_index(i)] - s.dot(&data.pa[i]);
@@ -52,10 +52,10 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         let ia = data.ia[i] - u * u.transpose() / d;
         let pa = data.pa[i] + ia * data.c[i].to_vec6() + u * (uu / d);
         // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
-        let p = model.parents[i];
-        data.ia[p] += model.shapes[i].act_inertia_matrix(&data.li_m_i[i], &ia);
+        let p = model.parents()[i];
+        data.ia[p] += model.shapes()[i].act_inertia_matrix(&data.li_m_i[i], &ia);
         let x = &data.li_m_i[i];
-        data.pa[p] += model.shapes[i]
+        data.pa[p] += model.shapes()[i]
             .act_force(x, &Force::from_vec6(&pa))
             .to_vec6();
     }
@@ -75,9 +75,9 @@ fn accelerations(model: &Model, data: &mut Data, base: &Se3, tau: &[f64]) -> Res
     };
     for i in 1..model.nbodies() {
         let x = &data.li_m_i[i];
-        let ap = model.shapes[i].act_inv_motion(x, &data.a[model.parents[i]]) + data.c[i];
+        let ap = model.shapes()[i].act_inv_motion(x, &data.a[model.parents()[i]]) + data.c[i];
         let qdd = (data.uu[i] - data.u[i].dot(&ap.to_vec6())) / data.d[i];
-        let s = model.joints[i].subspace();
+        let s = model.joints()[i].subspace();
         data.a[i] = ap + s * qdd;
         data.ddq[model.v_index(i)] = qdd;
     }

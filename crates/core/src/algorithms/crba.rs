@@ -24,14 +24,14 @@ pub fn crba(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
 /// the pose pass.
 pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
     let nb = model.nbodies();
-    data.ycrb[0] = model.inertias[0];
+    data.ycrb[0] = model.inertias()[0];
     for i in 1..nb {
-        data.ycrb[i] = model.inertias[i].transformed(&data.o_m_i[i]);
-        data.s_o[i] = model.shapes[i].act_subspace(&model.joints[i], &data.o_m_i[i]);
+        data.ycrb[i] = model.inertias()[i].transformed(&data.o_m_i[i]);
+        data.s_o[i] = model.shapes()[i].act_subspace(&model.joints()[i], &data.o_m_i[i]);
     }
     for i in (1..nb).rev() {
         let yi = data.ycrb[i];
-        data.ycrb[model.parents[i]] += yi;
+        data.ycrb[model.parents()[i]] += yi;
     }
     data.m_b = data.ycrb[0].to_matrix();
 }
@@ -58,7 +58,7 @@ pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
             let mij = data.s_o[k].dot(&f);
             m[row + col * nv] = mij;
             m[col + row * nv] = mij;
-            k = model.parents[k];
+            k = model.parents()[k];
         }
         if floating {
             let fv = f.to_vec6();

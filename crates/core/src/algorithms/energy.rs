@@ -17,7 +17,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
     poses(model, data, q);
     velocities(model, data, v);
     Ok((0..model.nbodies())
-        .map(|i| model.inertias[i].kinetic_energy(&data.v[i]))
+        .map(|i| model.inertias()[i].kinetic_energy(&data.v[i]))
         .sum())
 }
 
@@ -28,9 +28,9 @@ pub fn potential_energy(model: &Model, data: &mut Data, base: &Se3, q: &[f64]) -
     let first = if model.is_floating() { 0 } else { 1 };
     let mut u = 0.0;
     for i in first..model.nbodies() {
-        let inertia = &model.inertias[i];
+        let inertia = &model.inertias()[i];
         let c = base.act_point(&data.o_m_i[i].act_point(&inertia.com()));
-        u -= inertia.mass * model.gravity.dot(&c);
+        u -= inertia.mass * model.gravity().dot(&c);
     }
     Ok(u)
 }

@@ -39,11 +39,11 @@ pub fn spatial_frame_jacobian(
             data.j[(c, c)] = 1.0;
         }
     }
-    let mut k = model.frames[frame.0].body;
+    let mut k = model.frames()[frame.0].body;
     while k > 0 {
-        let s_o = model.shapes[k].act_subspace(&model.joints[k], &data.o_m_i[k]);
+        let s_o = model.shapes()[k].act_subspace(&model.joints()[k], &data.o_m_i[k]);
         s_o.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
-        k = model.parents[k];
+        k = model.parents()[k];
     }
     Ok(())
 }
@@ -74,20 +74,20 @@ pub fn frame_jacobian_time_derivative(
                 .write_to(data.dj.column_mut(c).as_mut_slice());
         }
     }
-    let mut k = model.frames[frame.0].body;
+    let mut k = model.frames()[frame.0].body;
     while k > 0 {
         let c = model.v_index(k);
         let w = g_f.act_inv_motion(&data.o_m_i[k].act_motion(&data.v[k])) - v_f;
         let col = Motion::from_slice(data.j.column(c).as_slice());
         w.cross_motion(&col)
             .write_to(data.dj.column_mut(c).as_mut_slice());
-        k = model.parents[k];
+        k = model.parents()[k];
     }
     Ok(())
 }
 
 fn check_frame(model: &Model, frame: FrameId) -> Result<()> {
-    if frame.0 < model.frames.len() {
+    if frame.0 < model.frames().len() {
         Ok(())
     } else {
         Err(crate::Error::FrameIndex(frame.0))
@@ -96,7 +96,7 @@ fn check_frame(model: &Model, frame: FrameId) -> Result<()> {
 
 #[inline]
 fn frame_pose_root(model: &Model, data: &Data, frame: FrameId) -> Se3 {
-    let f = &model.frames[frame.0];
+    let f = &model.frames()[frame.0];
     data.o_m_i[f.body].compose(&f.placement)
 }
 
@@ -116,14 +116,14 @@ pub fn frame_jacobian_transpose_mul(
     f: &Force,
     tau: &mut [f64],
 ) -> Force {
-    let fr = &model.frames[frame.0];
+    let fr = &model.frames()[frame.0];
     tau[..model.nq()].fill(0.0);
     let mut w = fr.placement.act_force(f);
     let mut k = fr.body;
     while k > 0 {
-        tau[k - 1] = model.joints[k].project(&w);
-        w = model.shapes[k].act_force(&data.li_m_i[k], &w);
-        k = model.parents[k];
+        tau[k - 1] = model.joints()[k].project(&w);
+        w = model.shapes()[k].act_force(&data.li_m_i[k], &w);
+        k = model.parents()[k];
     }
     w
 }
@@ -136,12 +136,12 @@ pub(crate) fn jacobian_from_poses(model: &Model, data: &mut Data, frame: FrameId
         base_columns(&g_f, data.j.as_mut_slice());
     }
     // J_k = Ad_{g_f⁻¹} (Ad_{g_k} S_k): the joint axis in the root frame, then in the frame.
-    let mut k = model.frames[frame.0].body;
+    let mut k = model.frames()[frame.0].body;
     while k > 0 {
-        let s_o = model.shapes[k].act_subspace(&model.joints[k], &data.o_m_i[k]);
+        let s_o = model.shapes()[k].act_subspace(&model.joints()[k], &data.o_m_i[k]);
         let col = g_f.act_inv_motion(&s_o);
         col.write_to(data.j.column_mut(model.v_index(k)).as_mut_slice());
-        k = model.parents[k];
+        k = model.parents()[k];
     }
 }
 

@@ -46,8 +46,8 @@ pub fn forward_kinematics_acceleration(
     data.a[0] = base_motion(model, a);
     for i in 1..model.nbodies() {
         let k = model.v_index(i);
-        let s = model.joints[i].subspace();
-        let ap = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents[i]]);
+        let s = model.joints()[i].subspace();
+        let ap = model.shapes()[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents()[i]]);
         data.a[i] = ap + s * a[k] + data.v[i].cross_motion(&(s * v[k]));
     }
     Ok(())
@@ -70,8 +70,9 @@ pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.nbodies() {
         // Parents come before their children: `g` is final when body `i` is reached.
         let (done, rest) = data.o_m_i.split_at_mut(i);
-        let g = &done[model.parents[i]];
-        let (li, oi) = match model.shapes[i].pose_and_compose(&model.placements[i], q[i - 1], g) {
+        let g = &done[model.parents()[i]];
+        let (li, oi) = match model.shapes()[i].pose_and_compose(&model.placements()[i], q[i - 1], g)
+        {
             Some(poses) => poses,
             None => {
                 let li = model.joint_pose(i, q[i - 1]);
@@ -96,15 +97,15 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.v[0] = base_motion(model, v);
     for i in 1..model.nbodies() {
-        let shape = model.shapes[i];
-        let vp = shape.act_inv_motion(&data.li_m_i[i], &data.v[model.parents[i]]);
-        data.v[i] = shape.add_motion(&model.joints[i], vp, v[model.v_index(i)]);
+        let shape = model.shapes()[i];
+        let vp = shape.act_inv_motion(&data.li_m_i[i], &data.v[model.parents()[i]]);
+        data.v[i] = shape.add_motion(&model.joints()[i], vp, v[model.v_index(i)]);
     }
 }
 
 /// Poses of every named frame in the root frame (`data.o_m_f`), after forward kinematics.
 pub fn update_frames(model: &Model, data: &mut Data) {
-    for (k, f) in model.frames.iter().enumerate() {
+    for (k, f) in model.frames().iter().enumerate() {
         data.o_m_f[k] = data.o_m_i[f.body].compose(&f.placement);
     }
 }
@@ -115,7 +116,7 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 /// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
-    let f = &model.frames[frame.0];
+    let f = &model.frames()[frame.0];
     data.o_m_i[f.body].compose(&f.placement)
 }
 
@@ -125,7 +126,7 @@ pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
 /// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames[frame.0];
+    let f = &model.frames()[frame.0];
     f.placement.act_inv_motion(&data.v[f.body])
 }
 
@@ -135,6 +136,6 @@ pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
 /// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
 pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames[frame.0];
+    let f = &model.frames()[frame.0];
     f.placement.act_inv_motion(&data.a[f.body])
 }

@@ -46,5 +46,5 @@ pub(crate) fn check_v(model: &Model, what: &'static str, v: &[f64]) -> Result<()
 /// gravity-offset trick of Featherstone (RNEA, ABA).
 #[inline]
 pub(crate) fn gravity_offset(model: &Model, base: &Se3) -> Motion {
-    Motion::new(-(base.rot.tr_mul(&model.gravity)), Vec3::zeros())
+    Motion::new(-(base.rot.tr_mul(model.gravity())), Vec3::zeros())
 }

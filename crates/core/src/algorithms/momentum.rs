@@ -27,7 +27,7 @@ pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<
 pub(crate) fn momentum_after_velocities(model: &Model, data: &mut Data) -> Force {
     let mut p = Force::zero();
     for i in 0..model.nbodies() {
-        let h = model.inertias[i].apply(&data.v[i]);
+        let h = model.inertias()[i].apply(&data.v[i]);
         p += data.o_m_i[i].act_force(&h);
     }
     data.momentum = p;

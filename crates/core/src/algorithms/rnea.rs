@@ -70,7 +70,7 @@ pub(crate) fn rnea_with_wrench_after_poses(
         Some(a),
         gravity_offset(model, &Se3::identity()),
     );
-    let fr = &model.frames[frame.0];
+    let fr = &model.frames()[frame.0];
     let w = fr.placement.act_force(f_e);
     data.f[fr.body] -= w;
     backward(model, data);
@@ -95,18 +95,18 @@ fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offs
     data.a[0] = a.map_or(Motion::zero(), |a| base_motion(model, a)) + a0_offset;
     // A fixed root's wrench is the base reaction, which no output needs.
     data.f[0] = if model.is_floating() {
-        body_wrench(&model.inertias[0], &data.v[0], &data.a[0])
+        body_wrench(&model.inertias()[0], &data.v[0], &data.a[0])
     } else {
         Force::zero()
     };
     for i in 1..model.nbodies() {
-        let (p, k) = (model.parents[i], model.v_index(i));
-        let (shape, joint, x) = (model.shapes[i], &model.joints[i], &data.li_m_i[i]);
+        let (p, k) = (model.parents()[i], model.v_index(i));
+        let (shape, joint, x) = (model.shapes()[i], &model.joints()[i], &data.li_m_i[i]);
         let qdd = a.map_or(0.0, |a| a[k]);
         let vi = shape.add_motion(joint, shape.act_inv_motion(x, &data.v[p]), v[k]);
         let ai = shape.add_motion(joint, shape.act_inv_motion(x, &data.a[p]), qdd);
         let ai = shape.add_velocity_product(joint, ai, &vi, v[k]);
-        data.f[i] = body_wrench(&model.inertias[i], &vi, &ai);
+        data.f[i] = body_wrench(&model.inertias()[i], &vi, &ai);
         data.v[i] = vi;
         data.a[i] = ai;
     }
@@ -115,10 +115,10 @@ fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offs
 /// RNEA with zero velocity and acceleration (gravity only).
 fn passes_static(model: &Model, data: &mut Data, a0_offset: Motion) {
     data.a[0] = a0_offset;
-    data.f[0] = model.inertias[0].apply(&data.a[0]);
+    data.f[0] = model.inertias()[0].apply(&data.a[0]);
     for i in 1..model.nbodies() {
-        data.a[i] = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents[i]]);
-        data.f[i] = model.inertias[i].apply(&data.a[i]);
+        data.a[i] = model.shapes()[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents()[i]]);
+        data.f[i] = model.inertias()[i].apply(&data.a[i]);
     }
     backward(model, data);
 }
@@ -134,10 +134,10 @@ fn body_wrench(inertia: &Inertia, v: &Motion, a: &Motion) -> Force {
 fn backward(model: &Model, data: &mut Data) {
     for i in (1..model.nbodies()).rev() {
         let k = model.v_index(i);
-        data.tau[k] = model.shapes[i].project(&model.joints[i], &data.f[i]);
-        let p = model.parents[i];
+        data.tau[k] = model.shapes()[i].project(&model.joints()[i], &data.f[i]);
+        let p = model.parents()[i];
         if p > 0 || model.is_floating() {
-            let fp = model.shapes[i].act_force(&data.li_m_i[i], &data.f[i]);
+            let fp = model.shapes()[i].act_force(&data.li_m_i[i], &data.f[i]);
             data.f[p] += fp;
         }
     }

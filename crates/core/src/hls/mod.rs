@@ -234,7 +234,7 @@ fn check_measurement(model: &Model, m: &Measurement, tol: f64, needs_vehicle: bo
             index: 0,
         });
     }
-    for (i, (&q, l)) in m.q.iter().zip(&model.limits).enumerate() {
+    for (i, (&q, l)) in m.q.iter().zip(model.limits()).enumerate() {
         if q < l.lower - tol || q > l.upper + tol {
             return Err(Error::JointLimit {
                 index: i,

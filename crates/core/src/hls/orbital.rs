@@ -48,7 +48,7 @@ impl OrbitalSim {
             ));
         }
         facility.frame_id(ee_frame)?;
-        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let model = orbital.clone().with_gravity(Vec3::zeros())?;
         let ee = model.frame_id(ee_frame)?;
         let n = model.nq();
         Ok(Self {

@@ -142,7 +142,7 @@ pub fn decouple(
     qd: Option<&[f64]>,
     frame: FrameId,
 ) -> Result<()> {
-    if frame.0 >= model.frames.len() {
+    if frame.0 >= model.frames().len() {
         return Err(Error::FrameIndex(frame.0));
     }
     decouple_dynamics(model, data, lp, q, qd)?;

@@ -488,7 +488,7 @@ impl<H: Hls> Supervisor<H> {
             ));
         }
         config.check(n)?;
-        let limits = &facility.limits;
+        let limits = facility.limits();
         let lower = DVector::from_iterator(n, limits.iter().map(|l| l.lower));
         let upper = DVector::from_iterator(n, limits.iter().map(|l| l.upper));
         let velocity =

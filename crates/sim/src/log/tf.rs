@@ -89,10 +89,10 @@ impl TransformTree {
 
     fn add(&mut self, prefix: &str, m: &Model) {
         let first = self.entries.len();
-        let name = |i: usize| format!("{prefix}/{}", m.body_names[i]);
+        let name = |i: usize| format!("{prefix}/{}", m.body_names()[i]);
         self.entries.push(Entry::new("world".into(), name(0)));
         for i in 1..m.nbodies() {
-            self.entries.push(Entry::new(name(m.parents[i]), name(i)));
+            self.entries.push(Entry::new(name(m.parents()[i]), name(i)));
         }
         self.trees.push(Tree {
             model: m.clone(),

@@ -36,7 +36,7 @@ pub struct EeKinematics {
 impl EeKinematics {
     /// Buffers for the floating `orbital` model with the end-effector `ee_frame`.
     pub fn new(orbital: &Model, ee_frame: &str) -> orbhls_core::Result<Self> {
-        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let model = orbital.clone().with_gravity(Vec3::zeros())?;
         let n = model.nq();
         Ok(Self {
             ee: model.frame_id(ee_frame)?,

@@ -4,7 +4,7 @@ use orbhls_core::algorithms::{
     forward_kinematics_velocity, frame_jacobian, frame_pose, frame_twist,
 };
 use orbhls_core::spatial::Vec3;
-use orbhls_core::{Data, Force, FrameId, Inertia, Model, Motion, Se3};
+use orbhls_core::{Data, Force, FrameId, Inertia, Model, Motion, Result, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 
@@ -31,12 +31,12 @@ pub struct ModelErrors {
 const MASS_PATTERN: [f64; 7] = [1.0, -0.6, 0.8, -1.0, 0.5, -0.8, 0.7];
 const INERTIA_PATTERN: [f64; 7] = [-0.7, 1.0, -0.5, 0.9, -1.0, 0.6, -0.8];
 
-/// The true model: `model` with every moving link perturbed by `e`.
-pub fn perturbed(model: &Model, e: &ModelErrors) -> Model {
-    let mut m = model
-        .clone()
-        .with_gravity(model.gravity * (1.0 + e.gravity));
-    for (i, inertia) in m.inertias.iter_mut().enumerate().skip(1) {
+/// The true model: `model` with every moving link perturbed by `e` (an edit of `model`: the
+/// perturbed inertias are checked, and the result is a model of its own).
+pub fn perturbed(model: &Model, e: &ModelErrors) -> Result<Model> {
+    let mut m = model.clone().edit();
+    m.set_gravity(model.gravity() * (1.0 + e.gravity))?;
+    for (i, inertia) in model.inertias().iter().enumerate().skip(1) {
         let k = (i - 1) % MASS_PATTERN.len();
         let u = Vec3::new((k as f64).cos(), (k as f64).sin(), INERTIA_PATTERN[k]);
         let mass = inertia.mass * (1.0 + e.mass * MASS_PATTERN[k]);
@@ -44,9 +44,9 @@ pub fn perturbed(model: &Model, e: &ModelErrors) -> Model {
         let com = inertia
             .com()
             .component_mul(&(Vec3::repeat(1.0) + u * e.com));
-        *inertia = Inertia::from_com(mass, com, ic);
+        m.set_inertia(i, Inertia::from_com(mass, com, ic))?;
     }
-    m
+    m.build()
 }
 
 /// Joint friction `τ_f = b q̇ + c tanh(q̇ / v_c)` (viscous plus smoothed Coulomb).
@@ -96,7 +96,7 @@ pub struct Arm {
 impl Arm {
     /// The true arm `model` with `friction`; torque limits from the model's efforts.
     pub fn new(model: Model, tool: FrameId, friction: Friction) -> Self {
-        let effort = model.limits.iter().map(|l| l.effort).collect();
+        let effort = model.limits().iter().map(|l| l.effort).collect();
         let n = model.nq();
         Self {
             data: Data::new(&model),

@@ -133,7 +133,7 @@ pub fn reduced_inertia_diagonal(
     ee: &str,
     q: &[f64],
 ) -> orbhls_core::Result<Vec<f64>> {
-    let model = orbital.clone().with_gravity(Vec3::zeros());
+    let model = orbital.clone().with_gravity(Vec3::zeros())?;
     let (mut data, mut lp) = (Data::new(&model), LpData::new(&model)?);
     decouple(&model, &mut data, &mut lp, q, None, model.frame_id(ee)?)?;
     Ok((0..model.nq()).map(|i| lp.lambda_q[(i, i)]).collect())
@@ -213,7 +213,7 @@ pub fn model_errors(c: &ScenarioConfig) -> ModelErrors {
 pub fn true_arm(s: &Scenario) -> orbhls_core::Result<Arm> {
     let c = &s.config;
     let errors = model_errors(c);
-    let mut model = perturbed(&s.facility, &errors);
+    let mut model = perturbed(&s.facility, &errors)?;
     if c.facility.kind == FacilityKind::ImpedanceVehicle {
         let nominal = body_inertia(&c.facility.vehicle_body);
         let b = &c.facility.vehicle_body;
@@ -222,12 +222,17 @@ pub fn true_arm(s: &Scenario) -> orbhls_core::Result<Arm> {
             v3(b.com),
             Mat3::from_diagonal(&v3(b.inertia)) * (1.0 + errors.inertia),
         );
-        let r = &mut model.inertias[0];
-        *r = Inertia {
-            mass: r.mass - nominal.mass + scaled.mass,
-            h: r.h - nominal.h + scaled.h,
-            i_o: r.i_o - nominal.i_o + scaled.i_o,
-        };
+        let r = model.inertias()[0];
+        let mut e = model.edit();
+        e.set_inertia(
+            0,
+            Inertia {
+                mass: r.mass - nominal.mass + scaled.mass,
+                h: r.h - nominal.h + scaled.h,
+                i_o: r.i_o - nominal.i_o + scaled.i_o,
+            },
+        )?;
+        model = e.build()?;
     }
     let f = &c.facility.friction;
     let friction = Friction {

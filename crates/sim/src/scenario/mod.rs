@@ -69,11 +69,15 @@ pub fn from_config(path: &Path, config: ScenarioConfig) -> Result<Scenario> {
         _ => Root::Floating,
     };
     let arm = dir.join(&config.facility.arm_urdf);
-    let mut facility = load_model(&file, "facility.arm_urdf", &arm, root)?;
-    if config.facility.kind == FacilityKind::ImpedanceVehicle {
-        facility.inertias[0] += build::body_inertia(&config.facility.vehicle_body);
-    }
+    let facility = load_model(&file, "facility.arm_urdf", &arm, root)?;
+    // The checks read the arm's joints and frames, not the root's inertia.
     validate::check(&file, &config, &orbital, &facility)?;
+    let facility = match config.facility.kind {
+        FacilityKind::ImpedanceVehicle => {
+            with_vehicle_body(&file, facility, &config.facility.vehicle_body)?
+        }
+        _ => facility,
+    };
     let (methods, default_method) = validate::methods(&file, &config)?;
     let name = config.name.clone().unwrap_or_else(|| {
         path.file_stem()
@@ -89,6 +93,16 @@ pub fn from_config(path: &Path, config: ScenarioConfig) -> Result<Scenario> {
         methods,
         default_method,
     })
+}
+
+/// The arm on the impedance vehicle: the (checked) vehicle body added to its root body.
+fn with_vehicle_body(file: &str, arm: Model, body: &config::BodyConfig) -> Result<Model> {
+    let bad =
+        |e: orbhls_core::Error| SimError::config(file, format!("`facility.vehicle_body`: {e}"));
+    let root = arm.inertias()[0] + build::body_inertia(body);
+    let mut e = arm.edit();
+    e.set_inertia(0, root).map_err(bad)?;
+    e.build().map_err(bad)
 }
 
 fn load_model(file: &str, key: &str, urdf: &Path, root: Root) -> Result<Model> {

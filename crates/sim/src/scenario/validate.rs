@@ -67,7 +67,7 @@ impl Checker<'_> {
     }
     fn within_limits(&self, key: &str, q: &[f64], model: &Model) -> Result<()> {
         self.len(key, q, model.nq())?;
-        for (i, (&x, l)) in q.iter().zip(&model.limits).enumerate() {
+        for (i, (&x, l)) in q.iter().zip(model.limits()).enumerate() {
             if x < l.lower || x > l.upper {
                 return Err(bad(
                     self.file,

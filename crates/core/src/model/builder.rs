@@ -1,0 +1,247 @@
+//! [`ModelBuilder`]: a kinematic tree assembled joint by joint.
+
+use super::checks::{check_gravity, check_inertia, check_limits, check_pose, normalized_kind};
+use super::{Frame, FrameId, JointKind, JointLimits, Model, Root};
+use crate::error::{Error, Result};
+use crate::joint_shape::JointShape;
+use crate::spatial::{Inertia, Se3, Vec3};
+
+/// Builds a [`Model`] in code; the URDF loader uses it too.
+///
+/// Parents are named by link (frame) name, so a joint may hang from a fixed link: its
+/// placement is then composed with that link's frame.
+#[derive(Clone, Debug)]
+pub struct ModelBuilder {
+    model: Model,
+}
+
+impl ModelBuilder {
+    /// A tree with only the root body `root_link`. For a fixed base the root's inertia is
+    /// kept but plays no role in the dynamics.
+    pub fn new(name: &str, root_link: &str, root: Root, root_inertia: Inertia) -> Result<Self> {
+        check_inertia(root_link, &root_inertia, root == Root::Floating)?;
+        Ok(Self {
+            model: Model {
+                name: name.to_string(),
+                root,
+                gravity: Vec3::new(0.0, 0.0, -9.81),
+                parents: vec![0],
+                placements: vec![Se3::identity()],
+                joints: vec![JointKind::Revolute { axis: Vec3::z() }],
+                inertias: vec![root_inertia],
+                body_names: vec![root_link.to_string()],
+                joint_names: Vec::new(),
+                limits: Vec::new(),
+                shapes: vec![JointShape::General],
+                frames: vec![Frame {
+                    name: root_link.to_string(),
+                    body: 0,
+                    placement: Se3::identity(),
+                }],
+            },
+        })
+    }
+
+    /// Sets the gravity vector (world frame).
+    pub fn gravity(&mut self, g: Vec3) -> Result<&mut Self> {
+        check_gravity(&self.model.name, &g)?;
+        self.model.gravity = g;
+        Ok(self)
+    }
+
+    fn parent_frame(&self, parent: &str) -> Result<(usize, Se3)> {
+        let f = self
+            .model
+            .frames
+            .iter()
+            .find(|f| f.name == parent)
+            .ok_or_else(|| Error::UnknownName {
+                kind: "link",
+                name: parent.to_string(),
+            })?;
+        Ok((f.body, f.placement))
+    }
+
+    fn check_new_names(&self, joint: &str, link: &str) -> Result<()> {
+        if self.model.frames.iter().any(|f| f.name == link) {
+            return Err(Error::DuplicateName(link.to_string()));
+        }
+        if self.model.joint_names.iter().any(|j| j == joint) {
+            return Err(Error::DuplicateName(joint.to_string()));
+        }
+        Ok(())
+    }
+
+    /// Adds a body `link` moved by a revolute or prismatic joint from the link `parent`, and
+    /// returns its body index. `origin` is the joint frame in the parent link's frame;
+    /// `kind`'s axis is normalized.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_joint(
+        &mut self,
+        parent: &str,
+        joint: &str,
+        kind: JointKind,
+        origin: Se3,
+        link: &str,
+        inertia: Inertia,
+        limits: JointLimits,
+    ) -> Result<usize> {
+        self.check_new_names(joint, link)?;
+        check_pose("joint", joint, &origin)?;
+        let kind = normalized_kind(joint, kind)?;
+        check_limits(joint, &limits)?;
+        check_inertia(link, &inertia, true)?;
+        let (pbody, pframe) = self.parent_frame(parent)?;
+        let m = &mut self.model;
+        let body = m.parents.len();
+        m.parents.push(pbody);
+        m.placements.push(pframe.compose(&origin));
+        m.joints.push(kind);
+        m.shapes.push(JointShape::General);
+        m.inertias.push(inertia);
+        m.body_names.push(link.to_string());
+        m.joint_names.push(joint.to_string());
+        m.limits.push(limits);
+        m.frames.push(Frame {
+            name: link.to_string(),
+            body,
+            placement: Se3::identity(),
+        });
+        Ok(body)
+    }
+
+    /// Adds a link rigidly attached to `parent` by a fixed joint: its inertia (given in its
+    /// own frame) is merged into the parent's body, its frame kept under its name.
+    pub fn add_fixed(
+        &mut self,
+        parent: &str,
+        joint: &str,
+        origin: Se3,
+        link: &str,
+        inertia: Inertia,
+    ) -> Result<FrameId> {
+        if self.model.frames.iter().any(|f| f.name == link) {
+            return Err(Error::DuplicateName(link.to_string()));
+        }
+        check_pose("joint", joint, &origin)?;
+        check_inertia(link, &inertia, false)?;
+        let (pbody, pframe) = self.parent_frame(parent)?;
+        let placement = pframe.compose(&origin);
+        let m = &mut self.model;
+        m.inertias[pbody] += inertia.transformed(&placement);
+        m.frames.push(Frame {
+            name: link.to_string(),
+            body: pbody,
+            placement,
+        });
+        Ok(FrameId(m.frames.len() - 1))
+    }
+
+    /// Adds a massless named frame on the link `parent` (a tool point, a sensor frame).
+    pub fn add_frame(&mut self, parent: &str, name: &str, placement: Se3) -> Result<FrameId> {
+        self.add_fixed(parent, name, placement, name, Inertia::zero())
+    }
+
+    /// Checks the whole tree and returns the model.
+    pub fn build(self) -> Result<Model> {
+        self.model.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::Mat3;
+
+    fn rod() -> Inertia {
+        Inertia::from_com(
+            1.0,
+            Vec3::new(0.0, 0.0, 0.5),
+            Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.01)),
+        )
+    }
+
+    #[test]
+    fn builder_merges_fixed_links_and_keeps_frames() {
+        let mut b = ModelBuilder::new("t", "base", Root::Fixed, Inertia::zero()).unwrap();
+        let axis = JointKind::Revolute {
+            axis: Vec3::new(0.0, 0.0, 2.0),
+        };
+        b.add_joint(
+            "base",
+            "j1",
+            axis,
+            Se3::identity(),
+            "l1",
+            rod(),
+            JointLimits::default(),
+        )
+        .unwrap();
+        let tip = Se3::from_translation(Vec3::new(0.0, 0.0, 1.0));
+        b.add_fixed("l1", "tipj", tip, "tip", rod()).unwrap();
+        let m = b.build().unwrap();
+        assert_eq!(m.nq(), 1);
+        assert!((m.inertias()[1].mass - 2.0).abs() < 1e-15);
+        let f = m.frame_id("tip").unwrap();
+        assert_eq!(m.frames()[f.0].body, 1);
+        assert!(
+            matches!(m.joints()[1], JointKind::Revolute { axis } if (axis - Vec3::z()).norm() < 1e-15)
+        );
+    }
+
+    #[test]
+    fn builder_rejects_bad_input() {
+        let mut b = ModelBuilder::new("t", "base", Root::Fixed, Inertia::zero()).unwrap();
+        let zero_axis = JointKind::Revolute {
+            axis: Vec3::zeros(),
+        };
+        let e = b.add_joint(
+            "base",
+            "j1",
+            zero_axis,
+            Se3::identity(),
+            "l1",
+            rod(),
+            JointLimits::default(),
+        );
+        assert!(matches!(e, Err(Error::InvalidAxis { joint }) if joint == "j1"));
+        let ok = JointKind::Revolute { axis: Vec3::x() };
+        let e = b.add_joint(
+            "base",
+            "j1",
+            ok,
+            Se3::identity(),
+            "l1",
+            Inertia::zero(),
+            JointLimits::default(),
+        );
+        assert!(matches!(e, Err(Error::InvalidInertia { link, .. }) if link == "l1"));
+        let flat = Inertia::from_com(
+            1.0,
+            Vec3::zeros(),
+            Mat3::from_diagonal(&Vec3::new(1.0, 1.0, 3.0)),
+        );
+        let e = b.add_joint(
+            "base",
+            "j1",
+            ok,
+            Se3::identity(),
+            "l1",
+            flat,
+            JointLimits::default(),
+        );
+        assert!(
+            matches!(e, Err(Error::InvalidInertia { reason, .. }) if reason.contains("triangle"))
+        );
+        let e = b.add_joint(
+            "nowhere",
+            "j1",
+            ok,
+            Se3::identity(),
+            "l1",
+            rod(),
+            JointLimits::default(),
+        );
+        assert!(matches!(e, Err(Error::UnknownName { .. })));
+    }
+}

@@ -1,0 +1,144 @@
+//! The checks of a model's parts, shared by the builder, the editor and the URDF loader.
+
+use super::{JointKind, JointLimits, Model, Root};
+use crate::error::{Error, Result};
+use crate::spatial::{Inertia, Se3, Vec3};
+
+/// The whole tree, as the builder and the editor hand it over: finite gravity, finite joint
+/// placements, consistent limits and a physical inertia for every moving body.
+pub(super) fn check_model(m: &Model) -> Result<()> {
+    check_gravity(&m.name, &m.gravity)?;
+    for i in 1..m.nbodies() {
+        let joint = &m.joint_names[i - 1];
+        check_pose("joint", joint, &m.placements[i])?;
+        check_limits(joint, &m.limits[i - 1])?;
+    }
+    for (i, inertia) in m.inertias.iter().enumerate() {
+        let moving = i > 0 || m.root == Root::Floating;
+        if moving && inertia.mass <= 0.0 {
+            return Err(Error::InvalidInertia {
+                link: m.body_names[i].clone(),
+                reason: "a moving body needs a positive mass (missing <inertial>?)".into(),
+            });
+        }
+        if moving {
+            check_inertia(&m.body_names[i], inertia, true)?;
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn check_gravity(model: &str, g: &Vec3) -> Result<()> {
+    if g.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFiniteModel {
+            element: "model",
+            name: model.to_string(),
+            field: "gravity",
+        })
+    }
+}
+
+pub(super) fn normalized_kind(joint: &str, kind: JointKind) -> Result<JointKind> {
+    let unit = |a: Vec3| {
+        let n = a.norm();
+        if n.is_finite() && n > 1e-12 {
+            Ok(a / n)
+        } else {
+            Err(Error::InvalidAxis {
+                joint: joint.to_string(),
+            })
+        }
+    };
+    Ok(match kind {
+        JointKind::Revolute { axis } => JointKind::Revolute { axis: unit(axis)? },
+        JointKind::Prismatic { axis } => JointKind::Prismatic { axis: unit(axis)? },
+    })
+}
+
+pub(super) fn check_pose(element: &'static str, name: &str, g: &Se3) -> Result<()> {
+    if g.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NonFiniteModel {
+            element,
+            name: name.to_string(),
+            field: "origin",
+        })
+    }
+}
+
+pub(super) fn check_limits(joint: &str, l: &JointLimits) -> Result<()> {
+    let bad = |reason: &str| {
+        Err(Error::InvalidLimits {
+            joint: joint.to_string(),
+            reason: reason.into(),
+        })
+    };
+    if l.lower.is_nan() || l.upper.is_nan() || l.velocity.is_nan() || l.effort.is_nan() {
+        return Err(Error::NonFiniteModel {
+            element: "joint",
+            name: joint.to_string(),
+            field: "limit",
+        });
+    }
+    if l.lower > l.upper {
+        return bad("lower > upper");
+    }
+    if l.velocity <= 0.0 || l.effort <= 0.0 {
+        return bad("velocity and effort limits must be positive");
+    }
+    Ok(())
+}
+
+/// Physical consistency of a spatial inertia: finite, mass ≥ 0 (> 0 when `needs_mass`), the
+/// rotational inertia at the centre of mass symmetric positive definite and its principal
+/// moments obeying the triangle inequality. A massless inertia must be zero.
+pub fn check_inertia(link: &str, i: &Inertia, needs_mass: bool) -> Result<()> {
+    let bad = |reason: &str| {
+        Err(Error::InvalidInertia {
+            link: link.to_string(),
+            reason: reason.into(),
+        })
+    };
+    if !(i.mass.is_finite()
+        && i.h.iter().all(|x| x.is_finite())
+        && i.i_o.iter().all(|x| x.is_finite()))
+    {
+        return Err(Error::NonFiniteModel {
+            element: "link",
+            name: link.to_string(),
+            field: "inertial",
+        });
+    }
+    if i.mass < 0.0 {
+        return bad("negative mass");
+    }
+    if i.mass == 0.0 {
+        if needs_mass {
+            return bad("a moving body needs a positive mass (missing <inertial>?)");
+        }
+        if i.i_o.norm() > 0.0 || i.h.norm() > 0.0 {
+            return bad("zero mass with a non-zero inertia tensor");
+        }
+        return Ok(());
+    }
+    let ic = i.inertia_at_com();
+    let scale = ic.norm().max(f64::MIN_POSITIVE);
+    if (ic - ic.transpose()).norm() > 1e-12 * scale {
+        return bad("inertia tensor is not symmetric");
+    }
+    let eig = nalgebra::SymmetricEigen::new(ic).eigenvalues;
+    if eig.iter().any(|&e| e <= 0.0) {
+        return bad("inertia tensor is not positive definite");
+    }
+    let tol = 1e-9 * scale;
+    if eig[0] > eig[1] + eig[2] + tol
+        || eig[1] > eig[0] + eig[2] + tol
+        || eig[2] > eig[0] + eig[1] + tol
+    {
+        return bad("principal moments violate the triangle inequality");
+    }
+    Ok(())
+}

@@ -9,7 +9,7 @@ use orbhls::hls::{
     Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, OrbitalState, M1,
 };
 use orbhls::spatial::Vec3;
-use orbhls::{Data, Error, Force, Model, Motion, Se3};
+use orbhls::{Data, Error, Force, Model, ModelError, Motion, Se3};
 
 const DT: f64 = 1e-3;
 const SUBSTEPS: usize = 4;
@@ -450,6 +450,6 @@ fn bad_inputs_give_typed_errors_and_leave_the_state_unchanged() {
     ));
     assert!(matches!(
         M1::new(&orbital, &plant, "nope", HlsConfig::default()),
-        Err(Error::UnknownName { .. })
+        Err(Error::Model(ModelError::UnknownName { .. }))
     ));
 }

@@ -1,13 +1,13 @@
-//! Typed errors of the core.
+//! Typed errors of the core: [`ModelError`] for building and editing a model (URDF loading,
+//! the builder and the editor, name look-ups), [`Error`](enum@Error) for the algorithms and the
+//! control steps.
 
 use thiserror::Error;
 
-/// Errors of model construction, URDF loading and the algorithms.
-///
-/// Errors on the control path carry only `&'static str` and numbers, so returning one never
-/// allocates.
+/// Errors of model construction: URDF loading, [`ModelBuilder`](crate::ModelBuilder),
+/// [`ModelEditor`](crate::ModelEditor) and the look-up of names in a model.
 #[derive(Debug, Error, Clone, PartialEq)]
-pub enum Error {
+pub enum ModelError {
     /// The URDF file could not be read or parsed.
     #[error("cannot read URDF {path}: {reason}")]
     UrdfRead {
@@ -81,6 +81,22 @@ pub enum Error {
         /// How many the model has.
         count: usize,
     },
+}
+
+/// Result with [`ModelError`].
+pub type ModelResult<T> = std::result::Result<T, ModelError>;
+
+/// Errors of the algorithms and the control steps (and, through [`Error::Model`], of the
+/// models they are built on).
+///
+/// Errors on the control path carry only `&'static str` and numbers, so returning one never
+/// allocates.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// Building or editing a model, or looking up one of its names, failed (an HLS or
+    /// supervisor constructor looks up frames).
+    #[error(transparent)]
+    Model(#[from] ModelError),
     /// A frame index that the model does not have.
     #[error("frame index {0} is out of range")]
     FrameIndex(usize),

@@ -7,19 +7,19 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::{ModelError, ModelResult};
 use crate::model::{JointKind, JointLimits, Model, ModelBuilder, Root};
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 /// Loads a URDF file. `root` chooses a fixed base or a floating (SE(3)) root link.
-pub fn model_from_urdf_file(path: impl AsRef<Path>, root: Root) -> Result<Model> {
+pub fn model_from_urdf_file(path: impl AsRef<Path>, root: Root) -> ModelResult<Model> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::UrdfRead {
+    let text = std::fs::read_to_string(path).map_err(|e| ModelError::UrdfRead {
         path: path.display().to_string(),
         reason: e.to_string(),
     })?;
     model_from_urdf_str(&text, root).map_err(|e| match e {
-        Error::UrdfRead { reason, .. } => Error::UrdfRead {
+        ModelError::UrdfRead { reason, .. } => ModelError::UrdfRead {
             path: path.display().to_string(),
             reason,
         },
@@ -28,15 +28,15 @@ pub fn model_from_urdf_file(path: impl AsRef<Path>, root: Root) -> Result<Model>
 }
 
 /// Loads a URDF from its XML text.
-pub fn model_from_urdf_str(xml: &str, root: Root) -> Result<Model> {
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::UrdfRead {
+pub fn model_from_urdf_str(xml: &str, root: Root) -> ModelResult<Model> {
+    let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfRead {
         path: "<string>".into(),
         reason: e.to_string(),
     })?;
     build(&robot, root)
 }
 
-fn build(robot: &urdf_rs::Robot, root: Root) -> Result<Model> {
+fn build(robot: &urdf_rs::Robot, root: Root) -> ModelResult<Model> {
     let links: HashMap<&str, &urdf_rs::Link> =
         robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     if links.len() != robot.links.len() {
@@ -44,7 +44,7 @@ fn build(robot: &urdf_rs::Robot, root: Root) -> Result<Model> {
             .links
             .iter()
             .find(|l| robot.links.iter().filter(|m| m.name == l.name).count() > 1);
-        return Err(Error::DuplicateName(
+        return Err(ModelError::DuplicateName(
             dup.map(|l| l.name.clone()).unwrap_or_default(),
         ));
     }
@@ -52,14 +52,14 @@ fn build(robot: &urdf_rs::Robot, root: Root) -> Result<Model> {
     for j in &robot.joints {
         for end in [&j.parent.link, &j.child.link] {
             if !links.contains_key(end.as_str()) {
-                return Err(Error::NotATree(format!(
+                return Err(ModelError::NotATree(format!(
                     "joint '{}' names unknown link '{}'",
                     j.name, end
                 )));
             }
         }
         if let Some(p) = parent_of.insert(&j.child.link, &j.parent.link) {
-            return Err(Error::NotATree(format!(
+            return Err(ModelError::NotATree(format!(
                 "link '{}' has two parents ('{}' and '{}')",
                 j.child.link, p, j.parent.link
             )));
@@ -74,12 +74,12 @@ fn build(robot: &urdf_rs::Robot, root: Root) -> Result<Model> {
     let root_link = match roots.as_slice() {
         [one] => *one,
         [] => {
-            return Err(Error::NotATree(
+            return Err(ModelError::NotATree(
                 "no root link (the joints form a cycle)".into(),
             ))
         }
         many => {
-            return Err(Error::NotATree(format!(
+            return Err(ModelError::NotATree(format!(
                 "several root links: {}",
                 many.join(", ")
             )))
@@ -109,14 +109,14 @@ fn build(robot: &urdf_rs::Robot, root: Root) -> Result<Model> {
         }
     }
     if visited != robot.links.len() {
-        return Err(Error::NotATree(
+        return Err(ModelError::NotATree(
             "some links are not reachable from the root (a cycle)".into(),
         ));
     }
     b.build()
 }
 
-fn add_joint(b: &mut ModelBuilder, j: &urdf_rs::Joint, child: &urdf_rs::Link) -> Result<()> {
+fn add_joint(b: &mut ModelBuilder, j: &urdf_rs::Joint, child: &urdf_rs::Link) -> ModelResult<()> {
     let origin = pose(&j.origin);
     let inertia = link_inertia(child)?;
     let axis = Vec3::from(j.axis.xyz.0);
@@ -130,7 +130,7 @@ fn add_joint(b: &mut ModelBuilder, j: &urdf_rs::Joint, child: &urdf_rs::Link) ->
             return Ok(());
         }
         ref other => {
-            return Err(Error::UnsupportedJoint {
+            return Err(ModelError::UnsupportedJoint {
                 joint: j.name.clone(),
                 kind: format!("{other:?}").to_lowercase(),
             })
@@ -172,7 +172,7 @@ fn pose(p: &urdf_rs::Pose) -> Se3 {
 
 /// The link's inertia in the link frame (URDF gives it about the centre of mass, in the
 /// `<inertial><origin>` frame).
-fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia> {
+fn link_inertia(l: &urdf_rs::Link) -> ModelResult<Inertia> {
     let i = &l.inertial;
     let t = &i.inertia;
     let ic = Mat3::new(
@@ -180,7 +180,7 @@ fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia> {
     );
     let m = i.mass.value;
     if !(m.is_finite() && ic.iter().all(|x| x.is_finite())) {
-        return Err(Error::NonFiniteModel {
+        return Err(ModelError::NonFiniteModel {
             element: "link",
             name: l.name.clone(),
             field: "inertial",
@@ -188,21 +188,21 @@ fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia> {
     }
     let frame = pose(&i.origin);
     if !frame.is_finite() {
-        return Err(Error::NonFiniteModel {
+        return Err(ModelError::NonFiniteModel {
             element: "link",
             name: l.name.clone(),
             field: "inertial origin",
         });
     }
     if m < 0.0 {
-        return Err(Error::InvalidInertia {
+        return Err(ModelError::InvalidInertia {
             link: l.name.clone(),
             reason: "negative mass".into(),
         });
     }
     if m == 0.0 {
         if ic.norm() > 0.0 {
-            return Err(Error::InvalidInertia {
+            return Err(ModelError::InvalidInertia {
                 link: l.name.clone(),
                 reason: "zero mass with a non-zero inertia tensor".into(),
             });
@@ -233,7 +233,7 @@ mod tests {
         let e = model_from_urdf_str(&two_links("planar", ""), Root::Fixed).unwrap_err();
         assert_eq!(
             e,
-            Error::UnsupportedJoint {
+            ModelError::UnsupportedJoint {
                 joint: "j".into(),
                 kind: "planar".into()
             }
@@ -243,23 +243,23 @@ mod tests {
             Root::Fixed,
         )
         .unwrap_err();
-        assert_eq!(e, Error::InvalidAxis { joint: "j".into() });
+        assert_eq!(e, ModelError::InvalidAxis { joint: "j".into() });
         let nan = two_links("revolute", r#"<origin xyz="0 NaN 0"/>"#);
         assert!(matches!(
             model_from_urdf_str(&nan, Root::Fixed).unwrap_err(),
-            Error::NonFiniteModel { .. }
+            ModelError::NonFiniteModel { .. }
         ));
         let neg =
             two_links("revolute", "").replacen(r#"<mass value="1"/>"#, r#"<mass value="-1"/>"#, 2);
         assert!(matches!(
             model_from_urdf_str(&neg, Root::Fixed).unwrap_err(),
-            Error::InvalidInertia { .. }
+            ModelError::InvalidInertia { .. }
         ));
         let e = model_from_urdf_file("/nonexistent/robot.urdf", Root::Fixed).unwrap_err();
-        assert!(matches!(e, Error::UrdfRead { .. }));
+        assert!(matches!(e, ModelError::UrdfRead { .. }));
         assert!(matches!(
             model_from_urdf_str("<robot", Root::Fixed).unwrap_err(),
-            Error::UrdfRead { .. }
+            ModelError::UrdfRead { .. }
         ));
     }
 
@@ -270,11 +270,11 @@ mod tests {
             <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>"#;
         assert!(matches!(
             model_from_urdf_str(cyc, Root::Fixed).unwrap_err(),
-            Error::NotATree(_)
+            ModelError::NotATree(_)
         ));
         let two = r#"<robot name="r"><link name="a"/><link name="b"/></robot>"#;
         assert!(
-            matches!(model_from_urdf_str(two, Root::Fixed).unwrap_err(), Error::NotATree(m) if m.contains("several"))
+            matches!(model_from_urdf_str(two, Root::Fixed).unwrap_err(), ModelError::NotATree(m) if m.contains("several"))
         );
     }
 

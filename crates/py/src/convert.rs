@@ -20,9 +20,9 @@ use pyo3::types::{PyList, PyString, PyTuple};
 
 use crate::OrbhlsError;
 
-/// Converts a core error into `OrbhlsError` carrying its text.
-pub(crate) fn core_err(e: orbhls_core::Error) -> PyErr {
-    OrbhlsError::new_err(e.to_string())
+/// Converts a core error (of a step or of a model) into `OrbhlsError` carrying its text.
+pub(crate) fn core_err(e: impl Into<orbhls_core::Error>) -> PyErr {
+    OrbhlsError::new_err(e.into().to_string())
 }
 
 /// Formats a shape the way NumPy prints it: `()`, `(6,)`, `(4, 4)`.

@@ -2,7 +2,7 @@
 
 use super::checks::{check_gravity, check_inertia, check_limits, check_pose, normalized_kind};
 use super::{Frame, FrameId, JointKind, JointLimits, Model, Root};
-use crate::error::{Error, Result};
+use crate::error::{ModelError, ModelResult};
 use crate::joint_shape::JointShape;
 use crate::spatial::{Inertia, Se3, Vec3};
 
@@ -18,7 +18,12 @@ pub struct ModelBuilder {
 impl ModelBuilder {
     /// A tree with only the root body `root_link`. For a fixed base the root's inertia is
     /// kept but plays no role in the dynamics.
-    pub fn new(name: &str, root_link: &str, root: Root, root_inertia: Inertia) -> Result<Self> {
+    pub fn new(
+        name: &str,
+        root_link: &str,
+        root: Root,
+        root_inertia: Inertia,
+    ) -> ModelResult<Self> {
         check_inertia(root_link, &root_inertia, root == Root::Floating)?;
         Ok(Self {
             model: Model {
@@ -43,31 +48,31 @@ impl ModelBuilder {
     }
 
     /// Sets the gravity vector (world frame).
-    pub fn gravity(&mut self, g: Vec3) -> Result<&mut Self> {
+    pub fn gravity(&mut self, g: Vec3) -> ModelResult<&mut Self> {
         check_gravity(&self.model.name, &g)?;
         self.model.gravity = g;
         Ok(self)
     }
 
-    fn parent_frame(&self, parent: &str) -> Result<(usize, Se3)> {
+    fn parent_frame(&self, parent: &str) -> ModelResult<(usize, Se3)> {
         let f = self
             .model
             .frames
             .iter()
             .find(|f| f.name == parent)
-            .ok_or_else(|| Error::UnknownName {
+            .ok_or_else(|| ModelError::UnknownName {
                 kind: "link",
                 name: parent.to_string(),
             })?;
         Ok((f.body, f.placement))
     }
 
-    fn check_new_names(&self, joint: &str, link: &str) -> Result<()> {
+    fn check_new_names(&self, joint: &str, link: &str) -> ModelResult<()> {
         if self.model.frames.iter().any(|f| f.name == link) {
-            return Err(Error::DuplicateName(link.to_string()));
+            return Err(ModelError::DuplicateName(link.to_string()));
         }
         if self.model.joint_names.iter().any(|j| j == joint) {
-            return Err(Error::DuplicateName(joint.to_string()));
+            return Err(ModelError::DuplicateName(joint.to_string()));
         }
         Ok(())
     }
@@ -85,7 +90,7 @@ impl ModelBuilder {
         link: &str,
         inertia: Inertia,
         limits: JointLimits,
-    ) -> Result<usize> {
+    ) -> ModelResult<usize> {
         self.check_new_names(joint, link)?;
         check_pose("joint", joint, &origin)?;
         let kind = normalized_kind(joint, kind)?;
@@ -119,9 +124,9 @@ impl ModelBuilder {
         origin: Se3,
         link: &str,
         inertia: Inertia,
-    ) -> Result<FrameId> {
+    ) -> ModelResult<FrameId> {
         if self.model.frames.iter().any(|f| f.name == link) {
-            return Err(Error::DuplicateName(link.to_string()));
+            return Err(ModelError::DuplicateName(link.to_string()));
         }
         check_pose("joint", joint, &origin)?;
         check_inertia(link, &inertia, false)?;
@@ -138,12 +143,12 @@ impl ModelBuilder {
     }
 
     /// Adds a massless named frame on the link `parent` (a tool point, a sensor frame).
-    pub fn add_frame(&mut self, parent: &str, name: &str, placement: Se3) -> Result<FrameId> {
+    pub fn add_frame(&mut self, parent: &str, name: &str, placement: Se3) -> ModelResult<FrameId> {
         self.add_fixed(parent, name, placement, name, Inertia::zero())
     }
 
     /// Checks the whole tree and returns the model.
-    pub fn build(self) -> Result<Model> {
+    pub fn build(self) -> ModelResult<Model> {
         self.model.finish()
     }
 }
@@ -204,7 +209,7 @@ mod tests {
             rod(),
             JointLimits::default(),
         );
-        assert!(matches!(e, Err(Error::InvalidAxis { joint }) if joint == "j1"));
+        assert!(matches!(e, Err(ModelError::InvalidAxis { joint }) if joint == "j1"));
         let ok = JointKind::Revolute { axis: Vec3::x() };
         let e = b.add_joint(
             "base",
@@ -215,7 +220,7 @@ mod tests {
             Inertia::zero(),
             JointLimits::default(),
         );
-        assert!(matches!(e, Err(Error::InvalidInertia { link, .. }) if link == "l1"));
+        assert!(matches!(e, Err(ModelError::InvalidInertia { link, .. }) if link == "l1"));
         let flat = Inertia::from_com(
             1.0,
             Vec3::zeros(),
@@ -231,7 +236,7 @@ mod tests {
             JointLimits::default(),
         );
         assert!(
-            matches!(e, Err(Error::InvalidInertia { reason, .. }) if reason.contains("triangle"))
+            matches!(e, Err(ModelError::InvalidInertia { reason, .. }) if reason.contains("triangle"))
         );
         let e = b.add_joint(
             "nowhere",
@@ -242,6 +247,6 @@ mod tests {
             rod(),
             JointLimits::default(),
         );
-        assert!(matches!(e, Err(Error::UnknownName { .. })));
+        assert!(matches!(e, Err(ModelError::UnknownName { .. })));
     }
 }

@@ -1,12 +1,12 @@
 //! The checks of a model's parts, shared by the builder, the editor and the URDF loader.
 
 use super::{JointKind, JointLimits, Model, Root};
-use crate::error::{Error, Result};
+use crate::error::{ModelError, ModelResult};
 use crate::spatial::{Inertia, Se3, Vec3};
 
 /// The whole tree, as the builder and the editor hand it over: finite gravity, finite joint
 /// placements, consistent limits and a physical inertia for every moving body.
-pub(super) fn check_model(m: &Model) -> Result<()> {
+pub(super) fn check_model(m: &Model) -> ModelResult<()> {
     check_gravity(&m.name, &m.gravity)?;
     for i in 1..m.nbodies() {
         let joint = &m.joint_names[i - 1];
@@ -16,7 +16,7 @@ pub(super) fn check_model(m: &Model) -> Result<()> {
     for (i, inertia) in m.inertias.iter().enumerate() {
         let moving = i > 0 || m.root == Root::Floating;
         if moving && inertia.mass <= 0.0 {
-            return Err(Error::InvalidInertia {
+            return Err(ModelError::InvalidInertia {
                 link: m.body_names[i].clone(),
                 reason: "a moving body needs a positive mass (missing <inertial>?)".into(),
             });
@@ -28,11 +28,11 @@ pub(super) fn check_model(m: &Model) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn check_gravity(model: &str, g: &Vec3) -> Result<()> {
+pub(super) fn check_gravity(model: &str, g: &Vec3) -> ModelResult<()> {
     if g.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(Error::NonFiniteModel {
+        Err(ModelError::NonFiniteModel {
             element: "model",
             name: model.to_string(),
             field: "gravity",
@@ -40,13 +40,13 @@ pub(super) fn check_gravity(model: &str, g: &Vec3) -> Result<()> {
     }
 }
 
-pub(super) fn normalized_kind(joint: &str, kind: JointKind) -> Result<JointKind> {
+pub(super) fn normalized_kind(joint: &str, kind: JointKind) -> ModelResult<JointKind> {
     let unit = |a: Vec3| {
         let n = a.norm();
         if n.is_finite() && n > 1e-12 {
             Ok(a / n)
         } else {
-            Err(Error::InvalidAxis {
+            Err(ModelError::InvalidAxis {
                 joint: joint.to_string(),
             })
         }
@@ -57,11 +57,11 @@ pub(super) fn normalized_kind(joint: &str, kind: JointKind) -> Result<JointKind>
     })
 }
 
-pub(super) fn check_pose(element: &'static str, name: &str, g: &Se3) -> Result<()> {
+pub(super) fn check_pose(element: &'static str, name: &str, g: &Se3) -> ModelResult<()> {
     if g.is_finite() {
         Ok(())
     } else {
-        Err(Error::NonFiniteModel {
+        Err(ModelError::NonFiniteModel {
             element,
             name: name.to_string(),
             field: "origin",
@@ -69,15 +69,15 @@ pub(super) fn check_pose(element: &'static str, name: &str, g: &Se3) -> Result<(
     }
 }
 
-pub(super) fn check_limits(joint: &str, l: &JointLimits) -> Result<()> {
+pub(super) fn check_limits(joint: &str, l: &JointLimits) -> ModelResult<()> {
     let bad = |reason: &str| {
-        Err(Error::InvalidLimits {
+        Err(ModelError::InvalidLimits {
             joint: joint.to_string(),
             reason: reason.into(),
         })
     };
     if l.lower.is_nan() || l.upper.is_nan() || l.velocity.is_nan() || l.effort.is_nan() {
-        return Err(Error::NonFiniteModel {
+        return Err(ModelError::NonFiniteModel {
             element: "joint",
             name: joint.to_string(),
             field: "limit",
@@ -95,9 +95,9 @@ pub(super) fn check_limits(joint: &str, l: &JointLimits) -> Result<()> {
 /// Physical consistency of a spatial inertia: finite, mass ≥ 0 (> 0 when `needs_mass`), the
 /// rotational inertia at the centre of mass symmetric positive definite and its principal
 /// moments obeying the triangle inequality. A massless inertia must be zero.
-pub fn check_inertia(link: &str, i: &Inertia, needs_mass: bool) -> Result<()> {
+pub fn check_inertia(link: &str, i: &Inertia, needs_mass: bool) -> ModelResult<()> {
     let bad = |reason: &str| {
-        Err(Error::InvalidInertia {
+        Err(ModelError::InvalidInertia {
             link: link.to_string(),
             reason: reason.into(),
         })
@@ -106,7 +106,7 @@ pub fn check_inertia(link: &str, i: &Inertia, needs_mass: bool) -> Result<()> {
         && i.h.iter().all(|x| x.is_finite())
         && i.i_o.iter().all(|x| x.is_finite()))
     {
-        return Err(Error::NonFiniteModel {
+        return Err(ModelError::NonFiniteModel {
             element: "link",
             name: link.to_string(),
             field: "inertial",

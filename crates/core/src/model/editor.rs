@@ -2,7 +2,7 @@
 
 use super::checks::{check_gravity, check_inertia, check_limits, check_pose};
 use super::{JointLimits, Model, Root};
-use crate::error::{Error, Result};
+use crate::error::{ModelError, ModelResult};
 use crate::spatial::{Inertia, Se3, Vec3};
 
 /// Changes to a built [`Model`]: made by [`Model::edit`] (or `ModelEditor::from(model)`),
@@ -26,7 +26,7 @@ use crate::spatial::{Inertia, Se3, Vec3};
 /// let heavier = e.build()?;
 /// assert_eq!(heavier.inertias()[1].mass, 2.0);
 /// assert_eq!(model.inertias()[1].mass, 1.0);
-/// # Ok::<(), orbhls_core::Error>(())
+/// # Ok::<(), orbhls_core::ModelError>(())
 /// ```
 #[derive(Clone, Debug)]
 pub struct ModelEditor {
@@ -41,17 +41,17 @@ impl From<Model> for ModelEditor {
 
 impl ModelEditor {
     /// Replaces the gravity vector (world frame).
-    pub fn set_gravity(&mut self, g: Vec3) -> Result<&mut Self> {
+    pub fn set_gravity(&mut self, g: Vec3) -> ModelResult<&mut Self> {
         check_gravity(&self.model.name, &g)?;
         self.model.gravity = g;
         Ok(self)
     }
 
     /// Replaces the spatial inertia of `body` (in its own frame, merged fixed links included).
-    pub fn set_inertia(&mut self, body: usize, inertia: Inertia) -> Result<&mut Self> {
+    pub fn set_inertia(&mut self, body: usize, inertia: Inertia) -> ModelResult<&mut Self> {
         let m = &mut self.model;
         let count = m.nbodies();
-        let name = m.body_names.get(body).ok_or(Error::IndexOutOfRange {
+        let name = m.body_names.get(body).ok_or(ModelError::IndexOutOfRange {
             kind: "body",
             index: body,
             count,
@@ -63,10 +63,10 @@ impl ModelEditor {
     }
 
     /// Replaces the pose of the joint frame of `body ≥ 1` in its parent body.
-    pub fn set_placement(&mut self, body: usize, placement: Se3) -> Result<&mut Self> {
+    pub fn set_placement(&mut self, body: usize, placement: Se3) -> ModelResult<&mut Self> {
         let m = &mut self.model;
         if body == 0 || body >= m.nbodies() {
-            return Err(Error::IndexOutOfRange {
+            return Err(ModelError::IndexOutOfRange {
                 kind: "moving body",
                 index: body,
                 count: m.nbodies(),
@@ -78,21 +78,24 @@ impl ModelEditor {
     }
 
     /// Replaces the limits of the joint with index `joint` in `q`.
-    pub fn set_limits(&mut self, joint: usize, limits: JointLimits) -> Result<&mut Self> {
+    pub fn set_limits(&mut self, joint: usize, limits: JointLimits) -> ModelResult<&mut Self> {
         let m = &mut self.model;
         let count = m.nq();
-        let name = m.joint_names.get(joint).ok_or(Error::IndexOutOfRange {
-            kind: "joint",
-            index: joint,
-            count,
-        })?;
+        let name = m
+            .joint_names
+            .get(joint)
+            .ok_or(ModelError::IndexOutOfRange {
+                kind: "joint",
+                index: joint,
+                count,
+            })?;
         check_limits(name, &limits)?;
         m.limits[joint] = limits;
         Ok(self)
     }
 
     /// Checks the whole tree, re-derives the joints' pose forms and returns the edited model.
-    pub fn build(self) -> Result<Model> {
+    pub fn build(self) -> ModelResult<Model> {
         self.model.finish()
     }
 }
@@ -166,7 +169,7 @@ mod tests {
     fn the_editor_checks_what_it_is_given() {
         let model = chain([Se3::identity(); 3]);
         let mut e = model.edit();
-        let out = |kind, index, count| Error::IndexOutOfRange { kind, index, count };
+        let out = |kind, index, count| ModelError::IndexOutOfRange { kind, index, count };
         assert_eq!(e.set_inertia(4, rod()).unwrap_err(), out("body", 4, 4));
         assert_eq!(
             e.set_placement(0, Se3::identity()).unwrap_err(),
@@ -178,19 +181,19 @@ mod tests {
         );
         assert!(matches!(
             e.set_inertia(1, Inertia::zero()),
-            Err(Error::InvalidInertia { link, .. }) if link == "l0"
+            Err(ModelError::InvalidInertia { link, .. }) if link == "l0"
         ));
         let nan = Se3::from_translation(Vec3::new(f64::NAN, 0.0, 0.0));
         assert!(matches!(
             e.set_placement(1, nan),
-            Err(Error::NonFiniteModel {
+            Err(ModelError::NonFiniteModel {
                 field: "origin",
                 ..
             })
         ));
         assert!(matches!(
             e.set_gravity(Vec3::new(0.0, f64::INFINITY, 0.0)),
-            Err(Error::NonFiniteModel {
+            Err(ModelError::NonFiniteModel {
                 field: "gravity",
                 ..
             })
@@ -202,7 +205,7 @@ mod tests {
         };
         assert!(matches!(
             e.set_limits(0, bad),
-            Err(Error::InvalidLimits { .. })
+            Err(ModelError::InvalidLimits { .. })
         ));
         // The root of a fixed base plays no role: any physical inertia, massless included.
         e.set_inertia(0, Inertia::zero()).unwrap();

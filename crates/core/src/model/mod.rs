@@ -25,7 +25,7 @@ pub use editor::ModelEditor;
 pub use frame::{Frame, FrameId};
 pub use joint::{JointKind, JointLimits};
 
-use crate::error::{Error, Result};
+use crate::error::{ModelError, ModelResult};
 use crate::joint_shape::JointShape;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 use joint::axis_rotation;
@@ -200,22 +200,22 @@ impl Model {
 /// Names.
 impl Model {
     /// The frame with this name.
-    pub fn frame_id(&self, name: &str) -> Result<FrameId> {
+    pub fn frame_id(&self, name: &str) -> ModelResult<FrameId> {
         self.frames
             .iter()
             .position(|f| f.name == name)
             .map(FrameId)
-            .ok_or_else(|| Error::UnknownName {
+            .ok_or_else(|| ModelError::UnknownName {
                 kind: "frame",
                 name: name.to_string(),
             })
     }
     /// The index in `q` of the joint with this name.
-    pub fn joint_index(&self, name: &str) -> Result<usize> {
+    pub fn joint_index(&self, name: &str) -> ModelResult<usize> {
         self.joint_names
             .iter()
             .position(|j| j == name)
-            .ok_or_else(|| Error::UnknownName {
+            .ok_or_else(|| ModelError::UnknownName {
                 kind: "joint",
                 name: name.to_string(),
             })
@@ -240,14 +240,14 @@ impl Model {
         ModelEditor::from(self)
     }
     /// This model with the gravity vector replaced (an edit).
-    pub fn with_gravity(self, gravity: Vec3) -> Result<Self> {
+    pub fn with_gravity(self, gravity: Vec3) -> ModelResult<Self> {
         let mut e = self.edit();
         e.set_gravity(gravity)?;
         e.build()
     }
     /// Checks the whole tree and derives the joints' pose forms: the last step of the builder
     /// and of the editor.
-    fn finish(mut self) -> Result<Model> {
+    fn finish(mut self) -> ModelResult<Model> {
         checks::check_model(&self)?;
         self.shapes = (0..self.nbodies())
             .map(|i| match i {

@@ -4,7 +4,7 @@ use orbhls_core::algorithms::{
     forward_kinematics_velocity, frame_jacobian, frame_pose, frame_twist,
 };
 use orbhls_core::spatial::Vec3;
-use orbhls_core::{Data, Force, FrameId, Inertia, Model, Motion, Result, Se3};
+use orbhls_core::{Data, Force, FrameId, Inertia, Model, ModelResult, Motion, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 
@@ -33,7 +33,7 @@ const INERTIA_PATTERN: [f64; 7] = [-0.7, 1.0, -0.5, 0.9, -1.0, 0.6, -0.8];
 
 /// The true model: `model` with every moving link perturbed by `e` (an edit of `model`: the
 /// perturbed inertias are checked, and the result is a model of its own).
-pub fn perturbed(model: &Model, e: &ModelErrors) -> Result<Model> {
+pub fn perturbed(model: &Model, e: &ModelErrors) -> ModelResult<Model> {
     let mut m = model.clone().edit();
     m.set_gravity(model.gravity() * (1.0 + e.gravity))?;
     for (i, inertia) in model.inertias().iter().enumerate().skip(1) {

@@ -9,7 +9,7 @@ mod validate;
 use std::path::{Path, PathBuf};
 
 use orbhls_core::hls::Method;
-use orbhls_core::{Model, Root};
+use orbhls_core::{Model, ModelError, Root};
 
 use crate::error::{Result, SimError};
 pub use config::{FacilityKind, ScenarioConfig};
@@ -97,8 +97,7 @@ pub fn from_config(path: &Path, config: ScenarioConfig) -> Result<Scenario> {
 
 /// The arm on the impedance vehicle: the (checked) vehicle body added to its root body.
 fn with_vehicle_body(file: &str, arm: Model, body: &config::BodyConfig) -> Result<Model> {
-    let bad =
-        |e: orbhls_core::Error| SimError::config(file, format!("`facility.vehicle_body`: {e}"));
+    let bad = |e: ModelError| SimError::config(file, format!("`facility.vehicle_body`: {e}"));
     let root = arm.inertias()[0] + build::body_inertia(body);
     let mut e = arm.edit();
     e.set_inertia(0, root).map_err(bad)?;

@@ -85,7 +85,7 @@ proptest! {
             let qs: Vec<f64> = (0..model.nq()).map(|i| q[i] + s * v[nb + i]).collect();
             forward_kinematics(&model, data, &qs).unwrap();
             let base = if floating { exp_se3(&(Motion::from_slice(&v[..6]) * s)) } else { Se3::identity() };
-            base.compose(&frame_pose(&model, data, ee))
+            base.compose(&frame_pose(&model, data, ee).unwrap())
         };
         let g0 = world_pose(&mut data, 0.0);
         let gp = world_pose(&mut data, eps);
@@ -104,7 +104,7 @@ proptest! {
         spatial_frame_jacobian(&model, &mut data, &q, ee).unwrap();
         let js = data.j.clone();
         forward_kinematics(&model, &mut data, &q).unwrap();
-        let ad = frame_pose(&model, &data, ee).ad_matrix();
+        let ad = frame_pose(&model, &data, ee).unwrap().ad_matrix();
         let want = nalgebra::DMatrix::from_fn(6, model.nv(), |r, c| (0..6).map(|k| ad[(r, k)] * j[(k, c)]).sum());
         assert_close("J_s = Ad J_b", &rows(&js), &rows(&want), 1e-12);
     }
@@ -120,7 +120,7 @@ proptest! {
         let fv = f.to_vec6();
         let want: Vec<f64> = (0..model.nv()).map(|c| (0..6).map(|r| data.j[(r, c)] * fv[r]).sum()).collect();
         let mut tau = vec![0.0; model.nq()];
-        let root = frame_jacobian_transpose_mul(&model, &data, ee, &f, &mut tau);
+        let root = frame_jacobian_transpose_mul(&model, &data, ee, &f, &mut tau).unwrap();
         let mut got = if floating { root.to_vec6().as_slice().to_vec() } else { vec![] };
         got.extend_from_slice(&tau);
         assert_close("Jᵀ F by a walk", &got, &want, 1e-12);

@@ -12,21 +12,30 @@ use orbhls::hls::{
     VehicleMeasurement, M1, M2, M3,
 };
 use orbhls::spatial::Vec3;
-use orbhls::{Data, Force, Model, Motion, Se3};
+use orbhls::{Data, Error, Force, FrameId, Model, Motion, Se3};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn run_all(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
+/// Every algorithm on `model` at `(q, v, a)`; `alien` holds a workspace and a frame of another
+/// model, both refused.
+fn run_all(
+    model: &Model,
+    data: &mut Data,
+    alien: (&mut Data, FrameId),
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) {
     let base = Se3::identity();
     let tool = model.frame_id("tool").unwrap();
     forward_kinematics(model, data, q).unwrap();
     forward_kinematics_velocity(model, data, q, v).unwrap();
     forward_kinematics_acceleration(model, data, q, v, a).unwrap();
-    update_frames(model, data);
-    let _ = frame_pose(model, data, tool);
-    let _ = frame_twist(model, data, tool);
-    let _ = frame_acceleration(model, data, tool);
+    update_frames(model, data).unwrap();
+    frame_pose(model, data, tool).unwrap();
+    frame_twist(model, data, tool).unwrap();
+    frame_acceleration(model, data, tool).unwrap();
     frame_jacobian(model, data, q, tool).unwrap();
     frame_jacobian_time_derivative(model, data, q, v, tool).unwrap();
     rnea(model, data, &base, q, v, a).unwrap();
@@ -43,18 +52,31 @@ fn run_all(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
     }
     // Errors are returned without allocating.
     assert!(rnea(model, data, &base, &q[1..], v, a).is_err());
+    assert_eq!(
+        rnea(model, alien.0, &base, q, v, a),
+        Err(Error::DataMismatch)
+    );
+    assert!(matches!(
+        frame_pose(model, data, alien.1),
+        Err(Error::ForeignFrame(_))
+    ));
 }
 
 #[test]
 fn algorithms_allocate_nothing_after_data_is_built() {
-    for model in [common::lwr4(), common::orbital_lwr4()] {
-        let mut data = Data::new(&model);
+    let models = [common::lwr4(), common::orbital_lwr4()];
+    for (k, model) in models.iter().enumerate() {
+        let mut data = Data::new(model);
+        let other = &models[1 - k];
+        let mut other_data = Data::new(other);
+        let foreign = other.frame_id("tool").unwrap();
         let q = vec![0.3; model.nq()];
         let v = vec![0.2; model.nv()];
         let a = vec![-0.1; model.nv()];
         // The counter itself works: a Vec allocates.
         assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
-        let n = allocations(|| run_all(&model, &mut data, &q, &v, &a));
+        let alien = (&mut other_data, foreign);
+        let n = allocations(|| run_all(model, &mut data, alien, &q, &v, &a));
         assert_eq!(n, 0, "{}: {n} allocations in the algorithms", model.name());
     }
 }

@@ -70,7 +70,7 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
         TOL,
     );
     forward_kinematics_velocity(model, &mut data, &q, &v).unwrap();
-    let world = base.compose(&frame_pose(model, &data, tool));
+    let world = base.compose(&frame_pose(model, &data, tool).unwrap());
     let want = pose(&case["tool_pose"]);
     assert_close(
         "tool_pose",
@@ -88,7 +88,10 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
     );
     assert_close(
         "tool_twist",
-        frame_twist(model, &data, tool).to_vec6().as_slice(),
+        frame_twist(model, &data, tool)
+            .unwrap()
+            .to_vec6()
+            .as_slice(),
         &vec(&case["tool_twist"]),
         TOL,
     );

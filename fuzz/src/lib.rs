@@ -68,7 +68,7 @@ fn run_algorithms(model: &Model) {
         (0..nq).map(|i| 0.3 - 0.1 * i as f64).collect(),
     ] {
         if forward_kinematics(model, &mut data, &q).is_ok() {
-            update_frames(model, &mut data);
+            let _ = update_frames(model, &mut data);
         }
         let _ = rnea(model, &mut data, &base, &q, &v, &tau);
         let _ = crba(model, &mut data, &q);
@@ -76,10 +76,8 @@ fn run_algorithms(model: &Model) {
         if model.is_floating() {
             let _ = momentum(model, &mut data, &q, &v);
         }
-        for f in 0..model.frames().len().min(4) {
-            if let Ok(id) = model.frame_id(&model.frames()[f].name) {
-                let _ = frame_jacobian(model, &mut data, &q, id);
-            }
+        for id in model.frame_ids().take(4) {
+            let _ = frame_jacobian(model, &mut data, &q, id);
         }
     }
 }

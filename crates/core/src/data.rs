@@ -2,13 +2,18 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::model::Model;
+use crate::model::{Model, ModelId};
 use crate::spatial::{Force, Inertia, Mat6, Motion, Se3, Vec6};
 
 /// Workspace for one [`Model`]: allocated once by [`Data::new`], then every algorithm writes
 /// into it without allocating. Per-body vectors are indexed by body (0 = root).
+///
+/// A workspace belongs to the model it was allocated for (and its clones): the algorithms
+/// return [`Error::DataMismatch`](crate::Error::DataMismatch) for another model's.
 #[derive(Clone, Debug)]
 pub struct Data {
+    /// The model this workspace was allocated for.
+    model: ModelId,
     /// Pose of each body in its parent body.
     pub li_m_i: Vec<Se3>,
     /// Pose of each body in the root frame (the world for a fixed base, `{B}` for a floating
@@ -63,6 +68,7 @@ impl Data {
         let nb = model.nbodies();
         let nv = model.nv();
         Self {
+            model: model.id(),
             li_m_i: vec![Se3::identity(); nb],
             o_m_i: vec![Se3::identity(); nb],
             o_m_f: vec![Se3::identity(); model.frames().len()],
@@ -86,5 +92,11 @@ impl Data {
             dm_b: Mat6::zeros(),
             momentum: Force::zero(),
         }
+    }
+
+    /// The id of the model this workspace was allocated for.
+    #[inline]
+    pub fn model_id(&self) -> ModelId {
+        self.model
     }
 }

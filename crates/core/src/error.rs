@@ -100,6 +100,12 @@ pub enum Error {
     /// A frame index that the model does not have.
     #[error("frame index {0} is out of range")]
     FrameIndex(usize),
+    /// A frame id of another model.
+    #[error("frame id {0} belongs to another model")]
+    ForeignFrame(usize),
+    /// A workspace allocated for another model (`Data::new(&model)` makes one per model).
+    #[error("the data was allocated for another model")]
+    DataMismatch,
     /// An input of the wrong length.
     #[error("{what}: expected length {expected}, got {got}")]
     Dimension {

@@ -30,6 +30,8 @@ pub mod urdf;
 
 pub use data::Data;
 pub use error::{Error, ModelError, ModelResult, Result};
-pub use model::{Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, ModelEditor, Root};
+pub use model::{
+    Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, ModelEditor, ModelId, Root,
+};
 pub use spatial::{Force, Inertia, Motion, Se3};
 pub use urdf::{model_from_urdf_file, model_from_urdf_str};

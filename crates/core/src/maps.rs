@@ -12,9 +12,10 @@
 //!
 //! The external wrench `F_e` is given at the decoupling frame `{E}`, in `{E}`.
 
+use crate::algorithms::jacobian::transpose_mul_from_poses;
 use crate::algorithms::kinematics::local_poses;
+use crate::algorithms::rnea;
 use crate::algorithms::rnea::rnea_with_wrench_after_poses;
-use crate::algorithms::{frame_jacobian_transpose_mul, rnea};
 use crate::data::Data;
 use crate::error::{check_len, Result};
 use crate::lp::LpData;
@@ -34,16 +35,20 @@ pub fn theorem1_fixed(
     frame: FrameId,
     tau: &mut [f64],
 ) -> Result<()> {
+    ogfm.check(data)?;
+    ogfm.frame(frame)?;
     check_len("q", q, ogfm.nq())?;
     check_len("qd", qd, ogfm.nq())?;
     check_len("qdd_star", qdd_star, ogfm.nq())?;
+    check_len("tau", tau, ogfm.nq())?;
     local_poses(ogfm, data, q);
     theorem1_fixed_after_poses(ogfm, data, qd, qdd_star, f_e, frame, tau);
     Ok(())
 }
 
 /// [`theorem1_fixed`] on the parent-relative poses already in `data.li_m_i` (an HLS whose
-/// facility arm has the orbital arm's kinematics reuses the orbital robot's poses).
+/// facility arm has the orbital arm's kinematics reuses the orbital robot's poses), for
+/// `data` and `frame` of `ogfm` and lengths checked by the caller.
 pub(crate) fn theorem1_fixed_after_poses(
     ogfm: &Model,
     data: &mut Data,
@@ -120,7 +125,8 @@ pub fn theorem2_total_wrench(
 
 /// The general vehicle map: `[F̄_cmd; τ_2] = ID_vm(g_b, q, V̄, a*) − J̄ᵀ F_e` with gravity, where
 /// `v = [V̄_b; q̇]` is the measured vehicle-manipulator velocity and `a* = [V̇_b*; q̈*]` the
-/// orbital robot's model accelerations. Writes the vehicle wrench and the arm torques.
+/// orbital robot's model accelerations. Writes the vehicle wrench and the arm torques (`tau`
+/// of length n); the inverse dynamics is left in `data.tau`.
 #[allow(clippy::too_many_arguments)]
 pub fn general_vehicle_map(
     vm: &Model,
@@ -135,7 +141,9 @@ pub fn general_vehicle_map(
     tau: &mut [f64],
 ) -> Result<()> {
     rnea(vm, data, g_vehicle, q, v, a_star)?;
-    let jb_fe = frame_jacobian_transpose_mul(vm, data, frame, f_e, tau);
+    vm.frame(frame)?;
+    check_len("tau", tau, vm.nq())?;
+    let jb_fe = transpose_mul_from_poses(vm, data, frame, f_e, tau);
     for (i, t) in tau.iter_mut().enumerate() {
         *t = data.tau[6 + i] - *t;
     }

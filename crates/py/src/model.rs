@@ -350,7 +350,7 @@ impl PyModel {
         let base = pose_or_identity(base_pose, "base_pose")?;
         let g: Se3 = self.with_ws(py, |m, ws| {
             alg::forward_kinematics(m, &mut ws.data, &q)?;
-            Ok(base.compose(&alg::frame_pose(m, &ws.data, fid)))
+            Ok(base.compose(&alg::frame_pose(m, &ws.data, fid)?))
         })?;
         Ok(pose_out(py, &g))
     }
@@ -433,9 +433,8 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.needs_floating("mechanical_connection")?;
         let q = self.q(q)?;
-        let a_l = self.with_lp(py, "mechanical_connection", q, FrameId(0), |lp| {
-            lp.a_l.clone()
-        })?;
+        let root = self.model.root_frame_id();
+        let a_l = self.with_lp(py, "mechanical_connection", q, root, |lp| lp.a_l.clone())?;
         Ok(dmat_out(py, &a_l))
     }
 
@@ -447,9 +446,8 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.needs_floating("reduced_inertia")?;
         let q = self.q(q)?;
-        let l = self.with_lp(py, "reduced_inertia", q, FrameId(0), |lp| {
-            lp.lambda_q.clone()
-        })?;
+        let root = self.model.root_frame_id();
+        let l = self.with_lp(py, "reduced_inertia", q, root, |lp| lp.lambda_q.clone())?;
         Ok(dmat_out(py, &l))
     }
 

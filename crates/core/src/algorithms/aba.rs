@@ -20,6 +20,7 @@ pub fn aba(
     v: &[f64],
     tau: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "tau", tau)?;

@@ -13,6 +13,7 @@ use crate::model::Model;
 
 /// Joint-space inertia into `data.m` (and the locked inertia into `data.m_b`).
 pub fn crba(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     composite_inertias(model, data);

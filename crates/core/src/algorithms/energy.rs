@@ -12,6 +12,7 @@ use crate::spatial::Se3;
 
 /// Kinetic energy `½ vᵀ M(q) v`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     poses(model, data, q);
@@ -23,6 +24,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
 
 /// Gravitational potential energy, with the root at pose `base` in the world.
 pub fn potential_energy(model: &Model, data: &mut Data, base: &Se3, q: &[f64]) -> Result<f64> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     let first = if model.is_floating() { 0 } else { 1 };

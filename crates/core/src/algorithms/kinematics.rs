@@ -11,6 +11,7 @@ use crate::spatial::{Motion, Se3};
 
 /// Poses of every body in the root frame (`data.li_m_i`, `data.o_m_i`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     Ok(())
@@ -23,6 +24,7 @@ pub fn forward_kinematics_velocity(
     q: &[f64],
     v: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     poses(model, data, q);
@@ -38,6 +40,7 @@ pub fn forward_kinematics_acceleration(
     v: &[f64],
     a: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
@@ -104,38 +107,34 @@ pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
 }
 
 /// Poses of every named frame in the root frame (`data.o_m_f`), after forward kinematics.
-pub fn update_frames(model: &Model, data: &mut Data) {
+pub fn update_frames(model: &Model, data: &mut Data) -> Result<()> {
+    model.check(data)?;
     for (k, f) in model.frames().iter().enumerate() {
         data.o_m_f[k] = data.o_m_i[f.body].compose(&f.placement);
     }
+    Ok(())
 }
 
 /// Pose of a frame in the root frame, after forward kinematics.
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
-    let f = &model.frames()[frame.0];
-    data.o_m_i[f.body].compose(&f.placement)
+pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Result<Se3> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(data.o_m_i[f.body].compose(&f.placement))
 }
 
 /// Body twist of a frame (in the frame), after [`forward_kinematics_velocity`].
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames()[frame.0];
-    f.placement.act_inv_motion(&data.v[f.body])
+pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Result<Motion> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(f.placement.act_inv_motion(&data.v[f.body]))
 }
 
 /// Body acceleration of a frame (in the frame), after [`forward_kinematics_acceleration`].
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames()[frame.0];
-    f.placement.act_inv_motion(&data.a[f.body])
+pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Result<Motion> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(f.placement.act_inv_motion(&data.a[f.body]))
 }

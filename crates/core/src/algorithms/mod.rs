@@ -1,6 +1,11 @@
 //! Recursive rigid-body algorithms, one per file, as free functions
 //! `algorithm(&model, &mut data, inputs…)` that write their results into [`Data`](crate::Data).
 //!
+//! Every one of them first checks that `data` was allocated for `model`
+//! ([`Model::check`](crate::Model::check), [`Error::DataMismatch`](crate::Error::DataMismatch)
+//! otherwise) and that a [`FrameId`](crate::FrameId) it is given names a frame of `model`
+//! ([`Error::ForeignFrame`](crate::Error::ForeignFrame) otherwise).
+//!
 //! Inputs are slices: `q` of length `nq`, `v`, `a`, `tau` of length `nv`. For a floating base
 //! the base pose `g_b` enters only through gravity and is passed where gravity matters.
 

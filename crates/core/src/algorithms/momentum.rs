@@ -16,6 +16,7 @@ use crate::spatial::{Force, Mat6};
 /// Spatial momentum at the root, in the root frame (force-first layout); also in
 /// `data.momentum`. For a fixed base it is the arm's momentum about the base frame.
 pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<Force> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     poses(model, data, q);
@@ -36,6 +37,7 @@ pub(crate) fn momentum_after_velocities(model: &Model, data: &mut Data) -> Force
 
 /// Locked inertia `M_b(q)` (6x6, at the root, in the root frame); also in `data.m_b`.
 pub fn locked_inertia(model: &Model, data: &mut Data, q: &[f64]) -> Result<Mat6> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     composite_inertias(model, data);
@@ -50,6 +52,7 @@ pub fn locked_inertia_derivative(
     q: &[f64],
     qd: &[f64],
 ) -> Result<Mat6> {
+    model.check(data)?;
     check_q(model, q)?;
     check_len("qd", qd, model.nq())?;
     poses(model, data, q);

@@ -23,6 +23,7 @@ pub fn rnea(
     v: &[f64],
     a: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
@@ -33,6 +34,7 @@ pub fn rnea(
 
 /// The velocity bias `c(q, v)` alone (no gravity, zero acceleration); result in `data.tau`.
 pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     local_poses(model, data, q);
@@ -42,6 +44,7 @@ pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Resu
 
 /// Generalized gravity `g(q)` (for a floating base, the base wrench too); in `data.tau`.
 pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     local_poses(model, data, q);
     for v in data.v.iter_mut() {
@@ -52,8 +55,8 @@ pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]
 }
 
 /// [`rnea`] on the parent-relative poses already in `data.li_m_i` (lengths checked by the
-/// caller), with an external wrench `f_e` acting on the robot at `frame` (in
-/// that frame): `τ = M a + c + g − Jᵀ F_e`, the wrench entering the backward pass instead of
+/// caller, `frame` a frame of `model`), with an external wrench `f_e` acting on the robot at
+/// `frame` (in that frame): `τ = M a + c + g − Jᵀ F_e`, the wrench entering the backward pass instead of
 /// a separate Jacobian-transpose walk (paper eq. 13 for the facility arm).
 pub(crate) fn rnea_with_wrench_after_poses(
     model: &Model,
@@ -63,6 +66,7 @@ pub(crate) fn rnea_with_wrench_after_poses(
     frame: FrameId,
     f_e: &Force,
 ) {
+    debug_assert_eq!(frame.model_id(), model.id());
     forward(
         model,
         data,
@@ -70,7 +74,7 @@ pub(crate) fn rnea_with_wrench_after_poses(
         Some(a),
         gravity_offset(model, &Se3::identity()),
     );
-    let fr = &model.frames()[frame.0];
+    let fr = &model.frames()[frame.index()];
     let w = fr.placement.act_force(f_e);
     data.f[fr.body] -= w;
     backward(model, data);

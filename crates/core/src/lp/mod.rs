@@ -25,7 +25,8 @@ pub use locked_velocity::{
     connection_times, set_base_twist, set_locked_velocity, set_momentum_map,
 };
 pub use mechanical_connection::mechanical_connection;
-pub use model_accelerations::{model_accelerations, project_external_wrench};
+pub use model_accelerations::model_accelerations;
+pub(crate) use model_accelerations::project_external_wrench;
 pub use reduced_inertia::reduced_inertia;
 pub use residuals::{euler_poincare_residual, shape_residual};
 pub use shape_bias::shape_bias;
@@ -142,9 +143,8 @@ pub fn decouple(
     qd: Option<&[f64]>,
     frame: FrameId,
 ) -> Result<()> {
-    if frame.0 >= model.frames().len() {
-        return Err(Error::FrameIndex(frame.0));
-    }
+    model.check(data)?;
+    model.frame(frame)?;
     decouple_dynamics(model, data, lp, q, qd)?;
     jacobian_from_poses(model, data, frame);
     generalized_jacobian(lp, &data.j);

@@ -2,7 +2,7 @@
 //! `q̈* = Λ_q⁻¹ (τ̂ − A_lᵀ F̂_b + J_gᵀ F_e − b_q)` (eq. 7) and
 //! `V̇_b* = M_b⁻¹ (F̂_b + J_bᵀ F_e − M_bq q̈* − c_b)` (eq. 3, first row).
 
-use crate::algorithms::frame_jacobian_transpose_mul;
+use crate::algorithms::jacobian::transpose_mul_from_poses;
 use crate::data::Data;
 use crate::linalg::cholesky_solve_in_place;
 use crate::lp::LpData;
@@ -22,8 +22,8 @@ pub fn model_accelerations(lp: &mut LpData, tau_hat: &[f64], f_b_hat: &Force, f_
 
 /// Sets `lp.jt_fe_b = J_bᵀ F_e` and `lp.jgt_fe = J_gᵀ F_e` for a wrench at `frame` without
 /// the Jacobians (a walk from the frame to the root on the poses left by the decoupling), then
-/// the model accelerations as [`model_accelerations`] does.
-pub fn project_external_wrench(
+/// the model accelerations as [`model_accelerations`] does. `frame` is a frame of `model`.
+pub(crate) fn project_external_wrench(
     model: &Model,
     data: &Data,
     lp: &mut LpData,
@@ -32,7 +32,7 @@ pub fn project_external_wrench(
     tau_hat: &[f64],
     f_b_hat: &Force,
 ) {
-    lp.jt_fe_b = frame_jacobian_transpose_mul(model, data, frame, f_e, lp.jgt_fe.as_mut_slice());
+    lp.jt_fe_b = transpose_mul_from_poses(model, data, frame, f_e, lp.jgt_fe.as_mut_slice());
     let eb = lp.jt_fe_b.to_vec6();
     for i in 0..lp.jgt_fe.len() {
         lp.jgt_fe[i] -= (0..6).map(|k| lp.a_l[(k, i)] * eb[k]).sum::<f64>();

@@ -1,7 +1,7 @@
 //! [`ModelBuilder`]: a kinematic tree assembled joint by joint.
 
 use super::checks::{check_gravity, check_inertia, check_limits, check_pose, normalized_kind};
-use super::{Frame, FrameId, JointKind, JointLimits, Model, Root};
+use super::{Frame, JointKind, JointLimits, Model, ModelId, Root};
 use crate::error::{ModelError, ModelResult};
 use crate::joint_shape::JointShape;
 use crate::spatial::{Inertia, Se3, Vec3};
@@ -27,6 +27,7 @@ impl ModelBuilder {
         check_inertia(root_link, &root_inertia, root == Root::Floating)?;
         Ok(Self {
             model: Model {
+                id: ModelId::UNBUILT,
                 name: name.to_string(),
                 root,
                 gravity: Vec3::new(0.0, 0.0, -9.81),
@@ -116,7 +117,9 @@ impl ModelBuilder {
     }
 
     /// Adds a link rigidly attached to `parent` by a fixed joint: its inertia (given in its
-    /// own frame) is merged into the parent's body, its frame kept under its name.
+    /// own frame) is merged into the parent's body, its frame kept under its name. Returns
+    /// the frame's index in [`Model::frames`] (the built model gives its
+    /// [`FrameId`](crate::FrameId)).
     pub fn add_fixed(
         &mut self,
         parent: &str,
@@ -124,7 +127,7 @@ impl ModelBuilder {
         origin: Se3,
         link: &str,
         inertia: Inertia,
-    ) -> ModelResult<FrameId> {
+    ) -> ModelResult<usize> {
         if self.model.frames.iter().any(|f| f.name == link) {
             return Err(ModelError::DuplicateName(link.to_string()));
         }
@@ -139,15 +142,16 @@ impl ModelBuilder {
             body: pbody,
             placement,
         });
-        Ok(FrameId(m.frames.len() - 1))
+        Ok(m.frames.len() - 1)
     }
 
-    /// Adds a massless named frame on the link `parent` (a tool point, a sensor frame).
-    pub fn add_frame(&mut self, parent: &str, name: &str, placement: Se3) -> ModelResult<FrameId> {
+    /// Adds a massless named frame on the link `parent` (a tool point, a sensor frame);
+    /// returns its index in [`Model::frames`].
+    pub fn add_frame(&mut self, parent: &str, name: &str, placement: Se3) -> ModelResult<usize> {
         self.add_fixed(parent, name, placement, name, Inertia::zero())
     }
 
-    /// Checks the whole tree and returns the model.
+    /// Checks the whole tree and returns the model, with a new [`ModelId`].
     pub fn build(self) -> ModelResult<Model> {
         self.model.finish()
     }
@@ -188,7 +192,7 @@ mod tests {
         assert_eq!(m.nq(), 1);
         assert!((m.inertias()[1].mass - 2.0).abs() < 1e-15);
         let f = m.frame_id("tip").unwrap();
-        assert_eq!(m.frames()[f.0].body, 1);
+        assert_eq!(m.frames()[f.index()].body, 1);
         assert!(
             matches!(m.joints()[1], JointKind::Revolute { axis } if (axis - Vec3::z()).norm() < 1e-15)
         );

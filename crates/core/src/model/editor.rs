@@ -10,7 +10,9 @@ use crate::spatial::{Inertia, Se3, Vec3};
 ///
 /// Each setter checks its input as the builder does; [`ModelEditor::build`] checks the whole
 /// tree again, re-derives the sparse pose forms of the recursive passes from the joints and
-/// placements (so an edited placement never leaves a stale fast path).
+/// placements (so an edited placement never leaves a stale fast path) and gives the model a
+/// new [`ModelId`](crate::model::ModelId): workspaces and frame ids of the model before the
+/// edit are refused by the edited one.
 ///
 /// ```
 /// use orbhls_core::spatial::{Mat3, Vec3};
@@ -25,7 +27,7 @@ use crate::spatial::{Inertia, Se3, Vec3};
 ///     .set_gravity(Vec3::zeros())?;
 /// let heavier = e.build()?;
 /// assert_eq!(heavier.inertias()[1].mass, 2.0);
-/// assert_eq!(model.inertias()[1].mass, 1.0);
+/// assert_ne!(heavier.id(), model.id());
 /// # Ok::<(), orbhls_core::ModelError>(())
 /// ```
 #[derive(Clone, Debug)]
@@ -94,7 +96,8 @@ impl ModelEditor {
         Ok(self)
     }
 
-    /// Checks the whole tree, re-derives the joints' pose forms and returns the edited model.
+    /// Checks the whole tree, re-derives the joints' pose forms and returns the edited model,
+    /// with a new id.
     pub fn build(self) -> ModelResult<Model> {
         self.model.finish()
     }
@@ -163,6 +166,8 @@ mod tests {
         let diff: f64 = (0..3).map(|i| (tau(&edited)[i] - unedited[i]).abs()).sum();
         assert!(diff > 1e-3, "the edit must change the dynamics ({diff})");
         assert!(!edited.same_kinematics(&model));
+        assert_ne!(edited.id(), model.id());
+        assert_eq!(model.clone().id(), model.id());
     }
 
     #[test]

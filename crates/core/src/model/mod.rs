@@ -10,8 +10,9 @@
 //! `V_b` the base body twist, linear first, in `{B}` (NOTES.md).
 //!
 //! A model is read through accessors and changed only through a [`ModelEditor`], whose
-//! `build` checks the whole tree again and re-derives the sparse joint forms the recursive
-//! passes use.
+//! `build` checks the whole tree again, re-derives the sparse joint forms the recursive passes
+//! use and gives the result a new [`ModelId`]. Workspaces ([`Data`]) and frame ids
+//! ([`FrameId`]) carry the id of their model, and the algorithms refuse those of another.
 
 mod builder;
 mod checks;
@@ -22,10 +23,11 @@ mod joint;
 pub use builder::ModelBuilder;
 pub use checks::check_inertia;
 pub use editor::ModelEditor;
-pub use frame::{Frame, FrameId};
+pub use frame::{Frame, FrameId, ModelId};
 pub use joint::{JointKind, JointLimits};
 
-use crate::error::{ModelError, ModelResult};
+use crate::data::Data;
+use crate::error::{Error, ModelError, ModelResult, Result};
 use crate::joint_shape::JointShape;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 use joint::axis_rotation;
@@ -46,6 +48,7 @@ pub enum Root {
 /// the root), per-joint ones by the joint's index in `q`.
 #[derive(Clone, Debug)]
 pub struct Model {
+    id: ModelId,
     name: String,
     root: Root,
     gravity: Vec3,
@@ -64,6 +67,11 @@ pub struct Model {
 
 /// Reading a model.
 impl Model {
+    /// The model's identity (kept by a clone, new after every build or edit).
+    #[inline]
+    pub fn id(&self) -> ModelId {
+        self.id
+    }
     /// The robot's name.
     #[inline]
     pub fn name(&self) -> &str {
@@ -197,18 +205,38 @@ impl Model {
     }
 }
 
-/// Names.
+/// Names, frames and workspaces.
 impl Model {
     /// The frame with this name.
     pub fn frame_id(&self, name: &str) -> ModelResult<FrameId> {
         self.frames
             .iter()
             .position(|f| f.name == name)
-            .map(FrameId)
+            .map(|index| FrameId::new(index, self.id))
             .ok_or_else(|| ModelError::UnknownName {
                 kind: "frame",
                 name: name.to_string(),
             })
+    }
+    /// The ids of every frame, in the order of [`Model::frames`].
+    pub fn frame_ids(&self) -> impl ExactSizeIterator<Item = FrameId> {
+        let model = self.id;
+        (0..self.frames.len()).map(move |index| FrameId::new(index, model))
+    }
+    /// The frame of the root body (always the first).
+    #[inline]
+    pub fn root_frame_id(&self) -> FrameId {
+        FrameId::new(0, self.id)
+    }
+    /// The frame named by `id`: [`Error::ForeignFrame`] for an id of another model.
+    #[inline]
+    pub fn frame(&self, id: FrameId) -> Result<&Frame> {
+        if id.model_id() != self.id {
+            return Err(Error::ForeignFrame(id.index()));
+        }
+        self.frames
+            .get(id.index())
+            .ok_or(Error::FrameIndex(id.index()))
     }
     /// The index in `q` of the joint with this name.
     pub fn joint_index(&self, name: &str) -> ModelResult<usize> {
@@ -219,6 +247,16 @@ impl Model {
                 kind: "joint",
                 name: name.to_string(),
             })
+    }
+    /// [`Error::DataMismatch`] unless `data` was allocated for this model (by
+    /// [`Data::new`] on it or on a clone of it).
+    #[inline]
+    pub fn check(&self, data: &Data) -> Result<()> {
+        if data.model_id() == self.id {
+            Ok(())
+        } else {
+            Err(Error::DataMismatch)
+        }
     }
 }
 
@@ -239,14 +277,14 @@ impl Model {
     pub fn edit(self) -> ModelEditor {
         ModelEditor::from(self)
     }
-    /// This model with the gravity vector replaced (an edit).
+    /// This model with the gravity vector replaced (an edit: the result has a new id).
     pub fn with_gravity(self, gravity: Vec3) -> ModelResult<Self> {
         let mut e = self.edit();
         e.set_gravity(gravity)?;
         e.build()
     }
-    /// Checks the whole tree and derives the joints' pose forms: the last step of the builder
-    /// and of the editor.
+    /// Checks the whole tree, derives the joints' pose forms and gives the model a new id:
+    /// the last step of the builder and of the editor.
     fn finish(mut self) -> ModelResult<Model> {
         checks::check_model(&self)?;
         self.shapes = (0..self.nbodies())
@@ -255,6 +293,7 @@ impl Model {
                 _ => JointShape::of(&self.joints[i], &self.placements[i]),
             })
             .collect();
+        self.id = ModelId::fresh();
         Ok(self)
     }
 }

@@ -33,7 +33,8 @@ pub use fault::{Fault, Quantity};
 
 use nalgebra::DVector;
 
-use crate::algorithms::{forward_kinematics, frame_jacobian_transpose_mul, generalized_gravity};
+use crate::algorithms::jacobian::transpose_mul_from_poses;
+use crate::algorithms::{forward_kinematics, generalized_gravity};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::hls::{FacilityCommand, Hls, Measurement, Method, ObswCommand, OrbitalState};
@@ -642,7 +643,7 @@ impl<H: Hls> Supervisor<H> {
             self.prediction = None;
             return Ok(());
         }
-        let jt_fe_b = frame_jacobian_transpose_mul(
+        let jt_fe_b = transpose_mul_from_poses(
             &self.orbital,
             &self.orbital_data,
             self.ee,

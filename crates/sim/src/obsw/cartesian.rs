@@ -63,7 +63,7 @@ pub(crate) fn ee_wrench(
     gains: &CartesianGains,
     t: f64,
 ) -> orbhls_core::Result<Force> {
-    let g_e = kin.ee_pose(&s.g_b);
+    let g_e = kin.ee_pose(&s.g_b)?;
     let v_e = kin.ee_twist(s);
     let (g_d, v_d) = target.at(t);
     let g_rel = g_e.inv_compose(&g_d);
@@ -157,7 +157,7 @@ pub(crate) fn start_kinematics(
 ) -> orbhls_core::Result<(EeKinematics, Se3)> {
     let mut kin = EeKinematics::new(orbital, ee_frame)?;
     orbhls_core::algorithms::forward_kinematics(&kin.model, &mut kin.data, q0)?;
-    let g_e0 = kin.ee_pose(g_b0);
+    let g_e0 = kin.ee_pose(g_b0)?;
     Ok((kin, g_e0))
 }
 

@@ -63,8 +63,8 @@ impl EeKinematics {
     }
 
     /// Pose of the end-effector in the inertial frame (after `update`).
-    pub fn ee_pose(&self, g_b: &Se3) -> Se3 {
-        g_b.compose(&frame_pose(&self.model, &self.data, self.ee))
+    pub fn ee_pose(&self, g_b: &Se3) -> orbhls_core::Result<Se3> {
+        Ok(g_b.compose(&frame_pose(&self.model, &self.data, self.ee)?))
     }
 
     /// Body twist of the end-effector, `V_e = J_b V_b + J q̇` (after `update`).

@@ -194,7 +194,7 @@ impl LieField for Field<'_> {
         vdot.write_to(&mut s.a[..6]);
         let arm = &mut *self.arm;
         rnea(&arm.model, &mut arm.data, g, q, &s.v, &s.a).map_err(core)?;
-        let (g_e, v_e) = arm.tool_motion();
+        let (g_e, v_e) = arm.tool_motion().map_err(core)?;
         let (w, _) = self.env.wrench(t, &g.compose(&g_e), &v_e);
         s.gen.fill(0.0);
         for i in 0..n {
@@ -229,18 +229,18 @@ impl Plant for AdmittanceVehicle {
             twist: Motion::from_slice(&self.z[..6]),
         })
     }
-    fn tool_pose(&mut self) -> Se3 {
+    fn tool_pose(&mut self) -> orbhls_core::Result<Se3> {
         let n = self.nq();
-        let _ = orbhls_core::algorithms::forward_kinematics(
+        orbhls_core::algorithms::forward_kinematics(
             &self.arm.model,
             &mut self.arm.data,
             &self.z[6..6 + n],
-        );
-        self.g.compose(&orbhls_core::algorithms::frame_pose(
+        )?;
+        Ok(self.g.compose(&orbhls_core::algorithms::frame_pose(
             &self.arm.model,
             &self.arm.data,
             self.arm.tool,
-        ))
+        )?))
     }
     fn external_wrench(&mut self, env: &Environment, t: f64) -> (Force, ContactStatus) {
         let n = self.nq();

@@ -126,11 +126,11 @@ impl Arm {
     }
 
     /// Tool pose in the root frame and its body twist, after a velocity pass on `data`.
-    pub fn tool_motion(&self) -> (Se3, Motion) {
-        (
-            frame_pose(&self.model, &self.data, self.tool),
-            frame_twist(&self.model, &self.data, self.tool),
-        )
+    pub fn tool_motion(&self) -> orbhls_core::Result<(Se3, Motion)> {
+        Ok((
+            frame_pose(&self.model, &self.data, self.tool)?,
+            frame_twist(&self.model, &self.data, self.tool)?,
+        ))
     }
 
     /// The environment's wrench at the tool for the base pose `base` in the lab, at
@@ -144,7 +144,7 @@ impl Arm {
         v: &[f64],
     ) -> orbhls_core::Result<(Force, ContactStatus)> {
         forward_kinematics_velocity(&self.model, &mut self.data, q, v)?;
-        let (g, v_e) = self.tool_motion();
+        let (g, v_e) = self.tool_motion()?;
         Ok(env.wrench(t, &base.compose(&g), &v_e))
     }
 

@@ -82,16 +82,16 @@ impl Plant for FixedBase {
     fn base(&self) -> Option<BaseState> {
         None
     }
-    fn tool_pose(&mut self) -> Se3 {
+    fn tool_pose(&mut self) -> orbhls_core::Result<Se3> {
         let n = self.gen.len();
         let (q, qd) = self.z.split_at(n);
-        let _ = orbhls_core::algorithms::forward_kinematics_velocity(
+        orbhls_core::algorithms::forward_kinematics_velocity(
             &self.arm.model,
             &mut self.arm.data,
             q,
             qd,
-        );
-        self.arm.tool_motion().0
+        )?;
+        Ok(self.arm.tool_motion()?.0)
     }
     fn external_wrench(&mut self, env: &Environment, t: f64) -> (Force, ContactStatus) {
         let n = self.gen.len();

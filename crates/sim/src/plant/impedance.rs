@@ -101,18 +101,18 @@ impl Plant for ImpedanceVehicle {
             twist: Motion::from_slice(&self.z[n..n + 6]),
         })
     }
-    fn tool_pose(&mut self) -> Se3 {
+    fn tool_pose(&mut self) -> orbhls_core::Result<Se3> {
         let n = self.nq();
-        let _ = orbhls_core::algorithms::forward_kinematics(
+        orbhls_core::algorithms::forward_kinematics(
             &self.arm.model,
             &mut self.arm.data,
             &self.z[..n],
-        );
-        self.g.compose(&orbhls_core::algorithms::frame_pose(
+        )?;
+        Ok(self.g.compose(&orbhls_core::algorithms::frame_pose(
             &self.arm.model,
             &self.arm.data,
             self.arm.tool,
-        ))
+        )?))
     }
     fn external_wrench(&mut self, env: &Environment, t: f64) -> (Force, ContactStatus) {
         let n = self.nq();

@@ -95,7 +95,7 @@ pub trait Plant {
     /// The vehicle's true pose and twist; `None` for a fixed base.
     fn base(&self) -> Option<BaseState>;
     /// Pose of the tool frame in the lab at the current state.
-    fn tool_pose(&mut self) -> Se3;
+    fn tool_pose(&mut self) -> orbhls_core::Result<Se3>;
     /// The environment's wrench at the tool (tool frame) at the current state and time `t`.
     fn external_wrench(&mut self, env: &Environment, t: f64) -> (Force, ContactStatus);
     /// Advances by one control period `dt` from `t` under the command `cmd`.

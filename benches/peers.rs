@@ -101,7 +101,7 @@ fn reference_model(out: &mut String, label: &str, model: &Model, g: f64) {
         reference_line(out, label, "frame_jacobian", k, data.j.as_slice());
         if model.is_floating() {
             bias_forces(&model, &mut data, q, v).unwrap();
-            reference_line(out, label, "bias", k, data.tau.as_slice());
+            reference_line(out, label, "bias", k, data.nle.as_slice());
         }
     }
 }

@@ -178,7 +178,7 @@ fn single_pendulum_matches_closed_form() {
         crba(&model, &mut data, &[q]).unwrap();
         assert_close("M", data.m.as_slice(), &[p.inertia()], TOL);
         generalized_gravity(&model, &mut data, &base, &[q]).unwrap();
-        assert_close("g", data.tau.as_slice(), &[p.gravity(q)], TOL);
+        assert_close("g", data.g.as_slice(), &[p.gravity(q)], TOL);
         // No velocity term for a single hinge: the centrifugal force passes through the axis.
         rnea(&model, &mut data, &base, &[q], &[qd], &[qdd]).unwrap();
         let want = p.inertia() * qdd + p.gravity(q);
@@ -307,9 +307,9 @@ fn double_pendulum_matches_textbook_equations() {
         crba(&model, &mut data, &q).unwrap();
         assert_close("M", data.m.as_slice(), mass.as_slice(), TOL);
         bias_forces(&model, &mut data, &q, &qd).unwrap();
-        assert_close("C qd", data.tau.as_slice(), bias.as_slice(), TOL);
+        assert_close("C qd", data.nle.as_slice(), bias.as_slice(), TOL);
         generalized_gravity(&model, &mut data, &base, &q).unwrap();
-        assert_close("g", data.tau.as_slice(), grav.as_slice(), TOL);
+        assert_close("g", data.g.as_slice(), grav.as_slice(), TOL);
         rnea(&model, &mut data, &base, &q, &qd, qdd.as_slice()).unwrap();
         let want = mass * qdd + bias + grav;
         assert_close("rnea", data.tau.as_slice(), want.as_slice(), TOL);

@@ -1,10 +1,11 @@
 //! What a model carries in its types: a workspace and a frame id belong to one model, and
 //! every function refuses those of another with a typed error (never a panic, never another
-//! frame); a clone is the same model, an edit or a second load makes a new one.
+//! frame); a clone is the same model, an edit or a second load makes a new one; each algorithm
+//! writes its own output.
 
 mod common;
 
-use common::{lwr4, orbital_lwr4, random_model};
+use common::{assert_close, lwr4, orbital_lwr4, random_model};
 use orbhls::algorithms::{
     aba, bias_forces, crba, forward_kinematics, forward_kinematics_acceleration,
     forward_kinematics_velocity, frame_acceleration, frame_jacobian,
@@ -213,4 +214,41 @@ fn a_clone_is_the_same_model_an_edit_is_another() {
     let own = edited.frame_id("tool").unwrap();
     assert_eq!(own.index(), tool.index());
     assert_ne!(own, tool);
+}
+
+#[test]
+fn each_algorithm_writes_its_own_output() {
+    for model in [lwr4(), orbital_lwr4()] {
+        let (nq, nv) = (model.nq(), model.nv());
+        let q: Vec<f64> = (0..nq).map(|i| 0.3 - 0.1 * i as f64).collect();
+        let v: Vec<f64> = (0..nv).map(|i| 0.2 + 0.05 * i as f64).collect();
+        let a: Vec<f64> = (0..nv).map(|i| -0.1 + 0.03 * i as f64).collect();
+        let base = Se3::new(
+            orbhls::spatial::exp_so3(&Vec3::new(0.2, -0.1, 0.3)),
+            Vec3::zeros(),
+        );
+        let alone = |run: &dyn Fn(&mut Data)| {
+            let mut d = Data::new(&model);
+            run(&mut d);
+            d
+        };
+        let tau = alone(&|d| rnea(&model, d, &base, &q, &v, &a).unwrap()).tau;
+        let nle = alone(&|d| bias_forces(&model, d, &q, &v).unwrap()).nle;
+        let g = alone(&|d| generalized_gravity(&model, d, &base, &q).unwrap()).g;
+        // One workspace for all: no output overwrites another.
+        let mut d = Data::new(&model);
+        rnea(&model, &mut d, &base, &q, &v, &a).unwrap();
+        bias_forces(&model, &mut d, &q, &v).unwrap();
+        generalized_gravity(&model, &mut d, &base, &q).unwrap();
+        aba(&model, &mut d, &base, &q, &v, tau.as_slice()).unwrap();
+        crba(&model, &mut d, &q).unwrap();
+        assert_eq!(d.tau, tau);
+        assert_eq!(d.nle, nle);
+        assert_eq!(d.g, g);
+        assert_close("aba(rnea(a))", d.ddq.as_slice(), &a, 1e-9);
+        // τ = M a + c + g.
+        let m_a = &d.m * nalgebra::DVector::from_column_slice(&a);
+        let sum: Vec<f64> = (0..nv).map(|i| m_a[i] + d.nle[i] + d.g[i]).collect();
+        assert_close("tau = M a + nle + g", &sum, d.tau.as_slice(), 1e-10);
+    }
 }

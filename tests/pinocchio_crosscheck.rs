@@ -50,14 +50,15 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
     rnea(model, &mut data, base, &q, &v, &a).unwrap();
     assert_close("rnea", data.tau.as_slice(), &vec(&case["rnea"]), TOL);
     generalized_gravity(model, &mut data, base, &q).unwrap();
-    assert_close("gravity", data.tau.as_slice(), &vec(&case["gravity"]), TOL);
-    let mut nle = vec![0.0; model.nv()];
+    assert_close("gravity", data.g.as_slice(), &vec(&case["gravity"]), TOL);
+    // Each output has its own field: the bias does not overwrite the gravity.
     bias_forces(model, &mut data, &q, &v).unwrap();
-    nle.copy_from_slice(data.tau.as_slice());
-    generalized_gravity(model, &mut data, base, &q).unwrap();
-    for (n, g) in nle.iter_mut().zip(data.tau.iter()) {
-        *n += g;
-    }
+    let nle: Vec<f64> = data
+        .nle
+        .iter()
+        .zip(data.g.iter())
+        .map(|(c, g)| c + g)
+        .collect();
     assert_close("nle = bias + gravity", &nle, &vec(&case["nle"]), TOL);
     aba(model, &mut data, base, &q, &v, &tau).unwrap();
     assert_close("aba", data.ddq.as_slice(), &vec(&case["aba"]), TOL);

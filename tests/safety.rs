@@ -161,7 +161,7 @@ fn gravity_hold(q: &[f64], qd: &[f64]) -> Vec<f64> {
     (0..7)
         .map(|i| {
             let v = if qd[i].is_finite() { qd[i] } else { 0.0 };
-            data.tau[i] - DAMPING[i] * v
+            data.g[i] - DAMPING[i] * v
         })
         .collect()
 }
@@ -616,10 +616,8 @@ fn vehicle_supervisor_m3(cfg: SafetyConfig) -> (Supervisor<M3>, Model) {
 fn vehicle_gravity(vm: &Model, pose: &Se3, q: &[f64], qd: &[f64]) -> (Vec<f64>, Force) {
     let mut data = Data::new(vm);
     generalized_gravity(vm, &mut data, pose, q).unwrap();
-    let tau = (0..7)
-        .map(|i| data.tau[6 + i] - DAMPING[i] * qd[i])
-        .collect();
-    (tau, Force::from_slice(&data.tau.as_slice()[..6]))
+    let tau = (0..7).map(|i| data.g[6 + i] - DAMPING[i] * qd[i]).collect();
+    (tau, Force::from_slice(&data.g.as_slice()[..6]))
 }
 
 #[test]

@@ -8,8 +8,10 @@ use crate::spatial::{Force, Inertia, Mat6, Motion, Se3, Vec6};
 /// Workspace for one [`Model`]: allocated once by [`Data::new`], then every algorithm writes
 /// into it without allocating. Per-body vectors are indexed by body (0 = root).
 ///
-/// A workspace belongs to the model it was allocated for (and its clones): the algorithms
-/// return [`Error::DataMismatch`](crate::Error::DataMismatch) for another model's.
+/// Each algorithm writes its result into its own field (`tau`, `nle`, `g`, `ddq`, `m`, `j`,
+/// ...), so the outputs of different algorithms can be kept side by side. A workspace belongs
+/// to the model it was allocated for (and its clones): the algorithms return
+/// [`Error::DataMismatch`](crate::Error::DataMismatch) for another model's.
 #[derive(Clone, Debug)]
 pub struct Data {
     /// The model this workspace was allocated for.
@@ -23,10 +25,11 @@ pub struct Data {
     pub o_m_f: Vec<Se3>,
     /// Body twist of each body, in its own frame.
     pub v: Vec<Motion>,
-    /// Body acceleration of each body, in its own frame (RNEA: gravity offset included).
+    /// Body acceleration of each body, in its own frame (RNEA, generalized gravity, ABA:
+    /// gravity offset included).
     pub a: Vec<Motion>,
-    /// RNEA: wrench transmitted by each body's joint, in the body frame (for a fixed base,
-    /// `f[0]` is not computed).
+    /// RNEA (and the bias and gravity passes): wrench transmitted by each body's joint, in the
+    /// body frame (for a fixed base, `f[0]` is not computed).
     pub f: Vec<Force>,
     /// Joint motion subspace of each body, in the root frame.
     pub s_o: Vec<Motion>,
@@ -44,21 +47,39 @@ pub struct Data {
     pub uu: Vec<f64>,
     /// ABA: velocity-product acceleration `c = V × S q̇` of each joint.
     pub c: Vec<Motion>,
-    /// Generalized forces (RNEA output), length `nv`.
+    /// Generalized forces `M a + c + g` of [`rnea`](crate::algorithms::rnea()) (and of the
+    /// actuation maps built on it, e.g. [`theorem1_fixed`](crate::maps::theorem1_fixed)),
+    /// length `nv`; for a floating base `tau[0..6]` is the base wrench.
     pub tau: DVector<f64>,
-    /// Generalized accelerations (ABA output), length `nv`.
+    /// Velocity bias `c(q, v)` of [`bias_forces`](crate::algorithms::bias_forces) (and of the
+    /// decoupling's shape bias), length `nv`. Gravity is not included (unlike Pinocchio's
+    /// `nle = c + g`): it is in [`Data::g`].
+    pub nle: DVector<f64>,
+    /// Generalized gravity `g(q)` of
+    /// [`generalized_gravity`](crate::algorithms::generalized_gravity), length `nv`: the forces
+    /// that hold the robot still against gravity (for a floating base, the base wrench too).
+    pub g: DVector<f64>,
+    /// Generalized accelerations of [`aba`](crate::algorithms::aba()), length `nv`.
     pub ddq: DVector<f64>,
-    /// Joint-space inertia `M` (fixed base) or `M̂ = [[M_b, M_bq], [M_bqᵀ, M_q]]` (floating).
+    /// Joint-space inertia of [`crba`](crate::algorithms::crba()): `M` (fixed base) or
+    /// `M̂ = [[M_b, M_bq], [M_bqᵀ, M_q]]` (floating).
     pub m: DMatrix<f64>,
-    /// Frame Jacobian (body, 6 x nv).
+    /// Frame Jacobian (6 x nv) of [`frame_jacobian`](crate::algorithms::frame_jacobian)
+    /// (body), [`spatial_frame_jacobian`](crate::algorithms::spatial_frame_jacobian) (spatial)
+    /// and [`frame_jacobian_time_derivative`](crate::algorithms::frame_jacobian_time_derivative).
     pub j: DMatrix<f64>,
-    /// Time derivative of the frame Jacobian (6 x nv).
+    /// Time derivative of the body frame Jacobian (6 x nv), of
+    /// [`frame_jacobian_time_derivative`](crate::algorithms::frame_jacobian_time_derivative).
     pub dj: DMatrix<f64>,
-    /// Locked (composite) inertia of the whole robot at the root, `M_b`.
+    /// Locked (composite) inertia of the whole robot at the root, `M_b`, of
+    /// [`locked_inertia`](crate::algorithms::locked_inertia) and
+    /// [`crba`](crate::algorithms::crba()).
     pub m_b: Mat6,
-    /// Its time derivative `Ṁ_b(q, q̇)`.
+    /// Its time derivative `Ṁ_b(q, q̇)`, of
+    /// [`locked_inertia_derivative`](crate::algorithms::locked_inertia_derivative).
     pub dm_b: Mat6,
-    /// Total spatial momentum at the root, in the root frame.
+    /// Total spatial momentum at the root, in the root frame, of
+    /// [`momentum`](crate::algorithms::momentum()).
     pub momentum: Force,
 }
 
@@ -84,6 +105,8 @@ impl Data {
             uu: vec![0.0; nb],
             c: vec![Motion::zero(); nb],
             tau: DVector::zeros(nv),
+            nle: DVector::zeros(nv),
+            g: DVector::zeros(nv),
             ddq: DVector::zeros(nv),
             m: DMatrix::zeros(nv, nv),
             j: DMatrix::zeros(6, nv),

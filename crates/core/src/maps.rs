@@ -66,7 +66,7 @@ pub(crate) fn theorem1_fixed_after_poses(
 /// `τ_2 = Λ̄_q q̈* + b̄_q + Ā_lᵀ F̄ + ḡ_q − J_2ᵀ F_e`, where `F̄` is the total vehicle wrench
 /// (actuation plus lumped, gravity included) and `−τ_2d = ḡ_q` the arm's gravity torques.
 /// `vm_lp` must hold the vehicle-manipulator's decoupling and shape bias at the measured state,
-/// and `vm_data.tau` its generalized gravity (see [`vehicle_gravity`]).
+/// and `gravity` its generalized gravity (`vm_data.g` after [`vehicle_gravity`]).
 pub fn theorem1_vehicle(
     vm_lp: &LpData,
     gravity: &[f64],
@@ -91,7 +91,7 @@ pub fn theorem1_vehicle(
 }
 
 /// Generalized gravity of the vehicle-manipulator at the measured vehicle pose, into
-/// `data.tau` (`[Ḡ_b; ḡ_q]`: the wrench and torques that hold it against gravity, so that the
+/// `data.g` (`[Ḡ_b; ḡ_q]`: the wrench and torques that hold it against gravity, so that the
 /// lumped gravity terms are `F̄_bd = −Ḡ_b`, `τ_2d = −ḡ_q`).
 pub fn vehicle_gravity(vm: &Model, data: &mut Data, g_vehicle: &Se3, q: &[f64]) -> Result<()> {
     crate::algorithms::generalized_gravity(vm, data, g_vehicle, q)

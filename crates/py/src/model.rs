@@ -315,7 +315,7 @@ impl PyModel {
         let base = pose_or_identity(base_pose, "base_pose")?;
         let g = self.with_ws(py, |m, ws| {
             alg::generalized_gravity(m, &mut ws.data, &base, &q)?;
-            Ok(ws.data.tau.as_slice().to_vec())
+            Ok(ws.data.g.as_slice().to_vec())
         })?;
         Ok(vec_out(py, &g))
     }
@@ -330,7 +330,7 @@ impl PyModel {
         let (q, v) = (self.q(q)?, self.v(v, "v")?);
         let c = self.with_ws(py, |m, ws| {
             alg::bias_forces(m, &mut ws.data, &q, &v)?;
-            Ok(ws.data.tau.as_slice().to_vec())
+            Ok(ws.data.nle.as_slice().to_vec())
         })?;
         Ok(vec_out(py, &c))
     }

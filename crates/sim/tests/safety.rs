@@ -456,7 +456,7 @@ fn assert_safe_command(s: &Scenario, p: &Period, hold: Se3) {
     for i in 0..m.q.len() {
         let qd = if m.qd[i].is_finite() { m.qd[i] } else { 0.0 };
         let e = facility.limits()[i].effort * c.safety.torque_scale;
-        let want = (data.tau[off + i] - DEFAULT_DAMPING * qd).clamp(-e, e);
+        let want = (data.g[off + i] - DEFAULT_DAMPING * qd).clamp(-e, e);
         assert!(
             (p.tau[i] - want).abs() <= 1e-12,
             "tau[{i}] = {}, the gravity hold {want}",
@@ -466,7 +466,7 @@ fn assert_safe_command(s: &Scenario, p: &Period, hold: Se3) {
     if c.facility.kind == FacilityKind::ImpedanceVehicle {
         let v = m.vehicle.unwrap().twist;
         let [dl, da] = c.safety.vehicle_damping;
-        let w = Force::from_slice(&data.tau.as_slice()[..6]) - Force::new(v.lin * dl, v.ang * da);
+        let w = Force::from_slice(&data.g.as_slice()[..6]) - Force::new(v.lin * dl, v.ang * da);
         assert!((p.vehicle_wrench.to_vec6() - w.to_vec6()).norm() <= 1e-9);
     } else {
         assert_eq!(p.vehicle_wrench, Force::zero());

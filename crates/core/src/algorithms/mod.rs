@@ -1,5 +1,7 @@
 //! Recursive rigid-body algorithms, one per file, as free functions
-//! `algorithm(&model, &mut data, inputs…)` that write their results into [`Data`](crate::Data).
+//! `algorithm(&model, &mut data, inputs…)` that write their results into [`Data`](crate::Data),
+//! each into its own field (RNEA into `data.tau`, the bias into `data.nle`, gravity into
+//! `data.g`, ABA into `data.ddq`, CRBA into `data.m`, ...).
 //!
 //! Every one of them first checks that `data` was allocated for `model`
 //! ([`Model::check`](crate::Model::check), [`Error::DataMismatch`](crate::Error::DataMismatch)

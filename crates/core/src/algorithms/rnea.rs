@@ -5,6 +5,8 @@
 //! acceleration offset `−Rᵀ g`. For a floating base, `a[0..6]` is the base acceleration `V̇_b`
 //! and `τ[0..6]` the base wrench (force first, in `{B}`) that produces it.
 
+use nalgebra::DVector;
+
 use crate::algorithms::kinematics::{base_motion, local_poses};
 use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
@@ -13,8 +15,8 @@ use crate::model::{FrameId, Model};
 use crate::spatial::{Force, Inertia, Motion, Se3};
 
 /// Inverse dynamics with gravity; result in `data.tau`. Updates the parent-relative poses
-/// `data.li_m_i`, the twists and the body wrenches, not the root-frame poses. `base` is the root's pose in the
-/// world (identity for a fixed base in its usual place).
+/// `data.li_m_i`, the twists and the body wrenches, not the root-frame poses. `base` is the
+/// root's pose in the world (identity for a fixed base in its usual place).
 pub fn rnea(
     model: &Model,
     data: &mut Data,
@@ -28,21 +30,22 @@ pub fn rnea(
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
     local_poses(model, data, q);
-    passes(model, data, v, Some(a), gravity_offset(model, base));
+    forward(model, data, v, Some(a), gravity_offset(model, base));
+    backward(model, &mut data.f, &data.li_m_i, &mut data.tau);
     Ok(())
 }
 
-/// The velocity bias `c(q, v)` alone (no gravity, zero acceleration); result in `data.tau`.
+/// The velocity bias `c(q, v)` alone (no gravity, zero acceleration); result in `data.nle`.
 pub fn bias_forces(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
     model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     local_poses(model, data, q);
-    passes(model, data, v, None, Motion::zero());
+    bias_after_poses(model, data, v);
     Ok(())
 }
 
-/// Generalized gravity `g(q)` (for a floating base, the base wrench too); in `data.tau`.
+/// Generalized gravity `g(q)` (for a floating base, the base wrench too); result in `data.g`.
 pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]) -> Result<()> {
     model.check(data)?;
     check_q(model, q)?;
@@ -56,8 +59,9 @@ pub fn generalized_gravity(model: &Model, data: &mut Data, base: &Se3, q: &[f64]
 
 /// [`rnea`] on the parent-relative poses already in `data.li_m_i` (lengths checked by the
 /// caller, `frame` a frame of `model`), with an external wrench `f_e` acting on the robot at
-/// `frame` (in that frame): `τ = M a + c + g − Jᵀ F_e`, the wrench entering the backward pass instead of
-/// a separate Jacobian-transpose walk (paper eq. 13 for the facility arm).
+/// `frame` (in that frame): `τ = M a + c + g − Jᵀ F_e` into `data.tau`, the wrench entering
+/// the backward pass instead of a separate Jacobian-transpose walk (paper eq. 13 for the
+/// facility arm).
 pub(crate) fn rnea_with_wrench_after_poses(
     model: &Model,
     data: &mut Data,
@@ -77,54 +81,51 @@ pub(crate) fn rnea_with_wrench_after_poses(
     let fr = &model.frames()[frame.index()];
     let w = fr.placement.act_force(f_e);
     data.f[fr.body] -= w;
-    backward(model, data);
+    backward(model, &mut data.f, &data.li_m_i, &mut data.tau);
 }
 
-/// RNEA after the pose pass (`data.li_m_i` up to date): one forward pass for twists,
-/// accelerations and body wrenches, then the backward pass.
-pub(crate) fn passes(
-    model: &Model,
-    data: &mut Data,
-    v: &[f64],
-    a: Option<&[f64]>,
-    a0_offset: Motion,
-) {
-    forward(model, data, v, a, a0_offset);
-    backward(model, data);
+/// The velocity bias `c(q, v)` into `data.nle`, after the pose pass (`data.li_m_i` up to
+/// date, lengths checked by the caller).
+pub(crate) fn bias_after_poses(model: &Model, data: &mut Data, v: &[f64]) {
+    forward(model, data, v, None, Motion::zero());
+    backward(model, &mut data.f, &data.li_m_i, &mut data.nle);
 }
 
 /// The forward pass: twists, accelerations and body wrenches of every body.
 fn forward(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>, a0_offset: Motion) {
+    let (parents, shapes, joints) = (model.parents(), model.shapes(), model.joints());
+    let inertias = model.inertias();
     data.v[0] = base_motion(model, v);
     data.a[0] = a.map_or(Motion::zero(), |a| base_motion(model, a)) + a0_offset;
     // A fixed root's wrench is the base reaction, which no output needs.
     data.f[0] = if model.is_floating() {
-        body_wrench(&model.inertias()[0], &data.v[0], &data.a[0])
+        body_wrench(&inertias[0], &data.v[0], &data.a[0])
     } else {
         Force::zero()
     };
     for i in 1..model.nbodies() {
-        let (p, k) = (model.parents()[i], model.v_index(i));
-        let (shape, joint, x) = (model.shapes()[i], &model.joints()[i], &data.li_m_i[i]);
+        let (p, k) = (parents[i], model.v_index(i));
+        let (shape, joint, x) = (shapes[i], &joints[i], &data.li_m_i[i]);
         let qdd = a.map_or(0.0, |a| a[k]);
         let vi = shape.add_motion(joint, shape.act_inv_motion(x, &data.v[p]), v[k]);
         let ai = shape.add_motion(joint, shape.act_inv_motion(x, &data.a[p]), qdd);
         let ai = shape.add_velocity_product(joint, ai, &vi, v[k]);
-        data.f[i] = body_wrench(&model.inertias()[i], &vi, &ai);
+        data.f[i] = body_wrench(&inertias[i], &vi, &ai);
         data.v[i] = vi;
         data.a[i] = ai;
     }
 }
 
-/// RNEA with zero velocity and acceleration (gravity only).
+/// RNEA with zero velocity and acceleration (gravity only), into `data.g`.
 fn passes_static(model: &Model, data: &mut Data, a0_offset: Motion) {
+    let (parents, shapes, inertias) = (model.parents(), model.shapes(), model.inertias());
     data.a[0] = a0_offset;
-    data.f[0] = model.inertias()[0].apply(&data.a[0]);
+    data.f[0] = inertias[0].apply(&data.a[0]);
     for i in 1..model.nbodies() {
-        data.a[i] = model.shapes()[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents()[i]]);
-        data.f[i] = model.inertias()[i].apply(&data.a[i]);
+        data.a[i] = shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[parents[i]]);
+        data.f[i] = inertias[i].apply(&data.a[i]);
     }
-    backward(model, data);
+    backward(model, &mut data.f, &data.li_m_i, &mut data.g);
 }
 
 /// `F_i = I_i V̇_i + V_i ×* I_i V_i`.
@@ -133,20 +134,22 @@ fn body_wrench(inertia: &Inertia, v: &Motion, a: &Motion) -> Force {
     inertia.apply(a) + v.cross_force(&inertia.apply(v))
 }
 
-/// Backward pass: joint torques and, for a floating base, the base wrench.
+/// Backward pass on the body wrenches `f` and the poses `li_m_i`: joint forces and, for a
+/// floating base, the base wrench, into `out`.
 #[inline]
-fn backward(model: &Model, data: &mut Data) {
+fn backward(model: &Model, f: &mut [Force], li_m_i: &[Se3], out: &mut DVector<f64>) {
+    let (parents, shapes, joints) = (model.parents(), model.shapes(), model.joints());
     for i in (1..model.nbodies()).rev() {
         let k = model.v_index(i);
-        data.tau[k] = model.shapes()[i].project(&model.joints()[i], &data.f[i]);
-        let p = model.parents()[i];
+        out[k] = shapes[i].project(&joints[i], &f[i]);
+        let p = parents[i];
         if p > 0 || model.is_floating() {
-            let fp = model.shapes()[i].act_force(&data.li_m_i[i], &data.f[i]);
-            data.f[p] += fp;
+            let fp = shapes[i].act_force(&li_m_i[i], &f[i]);
+            f[p] += fp;
         }
     }
     if model.is_floating() {
-        let f0 = data.f[0];
-        f0.write_to(&mut data.tau.as_mut_slice()[..6]);
+        let f0 = f[0];
+        f0.write_to(&mut out.as_mut_slice()[..6]);
     }
 }

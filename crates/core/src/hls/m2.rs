@@ -37,7 +37,6 @@ pub struct M2 {
     cmd: FacilityCommand,
     v_full: DVector<f64>,
     a_full: DVector<f64>,
-    gravity: DVector<f64>,
 }
 
 impl M2 {
@@ -58,7 +57,6 @@ impl M2 {
             vm_lp: LpData::new(vm)?,
             v_full: DVector::zeros(vm.nv()),
             a_full: DVector::zeros(vm.nv()),
-            gravity: DVector::zeros(vm.nv()),
             vm: vm.clone(),
             config,
             cmd: FacilityCommand::new(orb.model.nq()),
@@ -96,12 +94,12 @@ impl M2 {
         shape_bias(&self.vm, &mut self.vm_data, &mut self.vm_lp, m.qd);
         let f_bar = theorem2_total_wrench(&self.orb.lp, &self.vm_lp, m.qd, &c.f_b_hat, &m.f_e);
         vehicle_gravity(&self.vm, &mut self.vm_data, &v.pose, m.q)?;
-        self.gravity.copy_from(&self.vm_data.tau);
-        self.cmd.vehicle_wrench = f_bar + Force::from_slice(&self.gravity.as_slice()[..6]);
+        let gravity = self.vm_data.g.as_slice();
+        self.cmd.vehicle_wrench = f_bar + Force::from_slice(&gravity[..6]);
         let qdd = self.orb.lp.qdd.as_slice();
         theorem1_vehicle(
             &self.vm_lp,
-            self.gravity.as_slice(),
+            gravity,
             qdd,
             &f_bar,
             &m.f_e,

@@ -1,11 +1,11 @@
 //! Shape bias `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7; NOTES.md), from the velocity bias
 //! `c = [c_b; c_q]` of the floating robot (RNEA with zero acceleration, no gravity).
 
-use crate::algorithms::rnea::passes;
+use crate::algorithms::rnea::bias_after_poses;
 use crate::data::Data;
 use crate::lp::LpData;
 use crate::model::Model;
-use crate::spatial::{Force, Motion};
+use crate::spatial::Force;
 
 /// Fills `lp.c_b`, `lp.c_q`, `lp.b_q` at `V = [lp.v_b; qd]`, after `decouple` (which left
 /// the poses in `data`).
@@ -13,11 +13,11 @@ pub fn shape_bias(model: &Model, data: &mut Data, lp: &mut LpData, qd: &[f64]) {
     let n = model.nq();
     lp.v_b.write_to(&mut lp.v_full.as_mut_slice()[..6]);
     lp.v_full.as_mut_slice()[6..].copy_from_slice(qd);
-    passes(model, data, lp.v_full.as_slice(), None, Motion::zero());
-    lp.c_b = Force::from_slice(&data.tau.as_slice()[..6]);
+    bias_after_poses(model, data, lp.v_full.as_slice());
+    lp.c_b = Force::from_slice(&data.nle.as_slice()[..6]);
     let cb = lp.c_b.to_vec6();
     for i in 0..n {
-        let cq = data.tau[6 + i];
+        let cq = data.nle[6 + i];
         lp.c_q[i] = cq;
         let mut s = cq;
         for k in 0..6 {

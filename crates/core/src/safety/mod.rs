@@ -682,7 +682,7 @@ impl<H: Hls> Supervisor<H> {
         if generalized_gravity(&self.facility, &mut self.facility_data, &base, m.q).is_err() {
             return;
         }
-        let g = self.facility_data.tau.as_slice();
+        let g = self.facility_data.g.as_slice();
         let off = self.facility.base_dofs();
         let qd_ok = m.qd.len() == n;
         for i in 0..n {

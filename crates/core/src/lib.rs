@@ -9,6 +9,7 @@
 //!
 //! Style: an immutable [`Model`], a preallocated [`Data`], and algorithms as free functions
 //! that write into `data` and never allocate.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]

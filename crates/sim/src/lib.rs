@@ -18,6 +18,7 @@
 //! Conventions are the core's: twists `[v; ω]` linear first, wrenches `[f; n]` force first,
 //! body frames. The lab frame of a vehicle facility is the inertial frame of the orbital robot;
 //! the fixed-base facility has no lab-fixed client (the spacecraft exists only in software).
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]

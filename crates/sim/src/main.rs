@@ -8,6 +8,7 @@
 //! Exit codes: 0 success, 2 usage or configuration error, 1 run failure, 3 safety fault (the
 //! supervisor latched a fault and the run stopped after that period; the summary lists it and
 //! the MCAP log is complete up to it).
+#![forbid(unsafe_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -81,7 +81,7 @@ fn hls_steps(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 k += 1;
-                let m = if k % 2 == 0 { &m } else { &m_next };
+                let m = [&m, &m_next][k % 2];
                 hls.observe(black_box(m)).unwrap();
                 black_box(hls.step(black_box(m), black_box(&cmd), 1e-3).unwrap());
             })

@@ -25,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let f_e = Force::new(Vec3::new(1.0, 2.0, 3.0), Vec3::zeros());
     for k in 0..periods {
         let m = Measurement {
-            q: black_box(if k % 2 == 0 { &q } else { &q_next }),
+            q: black_box([&q, &q_next][k % 2]),
             qd: black_box(&qd),
             f_e,
             vehicle: None,

@@ -50,14 +50,15 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
     rnea(model, &mut data, base, &q, &v, &a).unwrap();
     assert_close("rnea", data.tau.as_slice(), &vec(&case["rnea"]), TOL);
     generalized_gravity(model, &mut data, base, &q).unwrap();
-    assert_close("gravity", data.tau.as_slice(), &vec(&case["gravity"]), TOL);
-    let mut nle = vec![0.0; model.nv()];
+    assert_close("gravity", data.g.as_slice(), &vec(&case["gravity"]), TOL);
+    // Each output has its own field: the bias does not overwrite the gravity.
     bias_forces(model, &mut data, &q, &v).unwrap();
-    nle.copy_from_slice(data.tau.as_slice());
-    generalized_gravity(model, &mut data, base, &q).unwrap();
-    for (n, g) in nle.iter_mut().zip(data.tau.iter()) {
-        *n += g;
-    }
+    let nle: Vec<f64> = data
+        .nle
+        .iter()
+        .zip(data.g.iter())
+        .map(|(c, g)| c + g)
+        .collect();
     assert_close("nle = bias + gravity", &nle, &vec(&case["nle"]), TOL);
     aba(model, &mut data, base, &q, &v, &tau).unwrap();
     assert_close("aba", data.ddq.as_slice(), &vec(&case["aba"]), TOL);
@@ -70,7 +71,7 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
         TOL,
     );
     forward_kinematics_velocity(model, &mut data, &q, &v).unwrap();
-    let world = base.compose(&frame_pose(model, &data, tool));
+    let world = base.compose(&frame_pose(model, &data, tool).unwrap());
     let want = pose(&case["tool_pose"]);
     assert_close(
         "tool_pose",
@@ -88,7 +89,10 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
     );
     assert_close(
         "tool_twist",
-        frame_twist(model, &data, tool).to_vec6().as_slice(),
+        frame_twist(model, &data, tool)
+            .unwrap()
+            .to_vec6()
+            .as_slice(),
         &vec(&case["tool_twist"]),
         TOL,
     );
@@ -145,7 +149,7 @@ fn fixed_base_lwr4_matches_pinocchio() {
         .iter()
         .map(|s| s.as_str().unwrap().to_string())
         .collect();
-    assert_eq!(model.joint_names, names);
+    assert_eq!(model.joint_names(), names);
     let cases = fx["cases"]["fixed"].as_array().unwrap();
     assert!(cases.len() >= 10);
     for case in cases {

@@ -171,7 +171,7 @@ fn gravity_hold(q: &[f64], qd: &[f64]) -> Vec<f64> {
     (0..7)
         .map(|i| {
             let v = if qd[i].is_finite() { qd[i] } else { 0.0 };
-            data.tau[i] - DAMPING[i] * v
+            data.g[i] - DAMPING[i] * v
         })
         .collect()
 }
@@ -179,7 +179,7 @@ fn gravity_hold(q: &[f64], qd: &[f64]) -> Vec<f64> {
 /// The safe command is the gravity hold at the measurement, finite and within the limits.
 fn assert_gravity_hold(o: &Outcome) {
     let want = gravity_hold(&o.q, &o.qd);
-    let limits = lwr4().limits;
+    let limits = lwr4().limits().to_vec();
     for i in 0..7 {
         let got = o.cmd.tau[i];
         assert!(got.is_finite());
@@ -303,7 +303,7 @@ fn nan_in_measured_velocity_holds_against_gravity() {
 fn joint_position_beyond_the_margin_latches_and_clears_once_back() {
     let mut l = Loop::new(config());
     l.run(50);
-    let upper = lwr4().limits[1].upper;
+    let upper = lwr4().limits()[1].upper;
     let o = l.tick(|i| i.q[1] = upper - 0.01);
     match o.fault.as_ref().unwrap() {
         Fault::Limit {
@@ -338,7 +338,7 @@ fn joint_velocity_beyond_its_limit() {
     };
     let mut l = Loop::new(cfg);
     l.run(50);
-    let vmax = lwr4().limits[3].velocity;
+    let vmax = lwr4().limits()[3].velocity;
     let o = l.tick(|i| i.qd[3] = -vmax - 0.1);
     match o.fault.as_ref().unwrap() {
         Fault::Limit {
@@ -627,10 +627,8 @@ fn vehicle_supervisor_m3(cfg: SafetyConfig) -> (Supervisor<M3>, Model) {
 fn vehicle_gravity(vm: &Model, pose: &Se3, q: &[f64], qd: &[f64]) -> (Vec<f64>, Force) {
     let mut data = Data::new(vm);
     generalized_gravity(vm, &mut data, pose, q).unwrap();
-    let tau = (0..7)
-        .map(|i| data.tau[6 + i] - DAMPING[i] * qd[i])
-        .collect();
-    (tau, Force::from_slice(&data.tau.as_slice()[..6]))
+    let tau = (0..7).map(|i| data.g[6 + i] - DAMPING[i] * qd[i]).collect();
+    (tau, Force::from_slice(&data.g.as_slice()[..6]))
 }
 
 #[test]

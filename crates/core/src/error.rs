@@ -1,13 +1,13 @@
-//! Typed errors of the core.
+//! Typed errors of the core: [`ModelError`] for building and editing a model (URDF loading,
+//! the builder and the editor, name look-ups), [`Error`](enum@Error) for the algorithms and the
+//! control steps.
 
 use thiserror::Error;
 
-/// Errors of model construction, URDF loading and the algorithms.
-///
-/// Errors on the control path carry only `&'static str` and numbers, so returning one never
-/// allocates.
+/// Errors of model construction: URDF loading, [`ModelBuilder`](crate::ModelBuilder),
+/// [`ModelEditor`](crate::ModelEditor) and the look-up of names in a model.
 #[derive(Debug, Error, Clone, PartialEq)]
-pub enum Error {
+pub enum ModelError {
     /// The URDF file could not be read or parsed.
     #[error("cannot read URDF {path}: {reason}")]
     UrdfRead {
@@ -44,7 +44,7 @@ pub enum Error {
     /// A NaN or infinite number in a model description.
     #[error("{element} '{name}': non-finite number in {field}")]
     NonFiniteModel {
-        /// "link" or "joint".
+        /// "link", "joint" or "model".
         element: &'static str,
         /// Its name.
         name: String,
@@ -70,9 +70,42 @@ pub enum Error {
         /// The name asked for.
         name: String,
     },
+    /// A body or joint index that the model does not have (or, for a joint placement, the
+    /// root, which has no joint).
+    #[error("{kind} index {index} is out of range (the model has {count})")]
+    IndexOutOfRange {
+        /// "body", "joint" or "moving body".
+        kind: &'static str,
+        /// The index given.
+        index: usize,
+        /// How many the model has.
+        count: usize,
+    },
+}
+
+/// Result with [`ModelError`].
+pub type ModelResult<T> = std::result::Result<T, ModelError>;
+
+/// Errors of the algorithms and the control steps (and, through [`Error::Model`], of the
+/// models they are built on).
+///
+/// Errors on the control path carry only `&'static str` and numbers, so returning one never
+/// allocates.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// Building or editing a model, or looking up one of its names, failed (an HLS or
+    /// supervisor constructor looks up frames).
+    #[error(transparent)]
+    Model(#[from] ModelError),
     /// A frame index that the model does not have.
     #[error("frame index {0} is out of range")]
     FrameIndex(usize),
+    /// A frame id of another model.
+    #[error("frame id {0} belongs to another model")]
+    ForeignFrame(usize),
+    /// A workspace allocated for another model (`Data::new(&model)` makes one per model).
+    #[error("the data was allocated for another model")]
+    DataMismatch,
     /// An input of the wrong length.
     #[error("{what}: expected length {expected}, got {got}")]
     Dimension {

@@ -9,6 +9,7 @@
 //!
 //! Style: an immutable [`Model`], a preallocated [`Data`], and algorithms as free functions
 //! that write into `data` and never allocate.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]
@@ -31,8 +32,10 @@ pub mod urdf;
 pub mod validate;
 
 pub use data::Data;
-pub use error::{Error, Result};
-pub use model::{Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, Root};
+pub use error::{Error, ModelError, ModelResult, Result};
+pub use model::{
+    Frame, FrameId, JointKind, JointLimits, Model, ModelBuilder, ModelEditor, ModelId, Root,
+};
 pub use orbital::{OrbitalRobot, OrbitalState};
 pub use spatial::{Force, Inertia, Motion, Se3};
 pub use urdf::{model_from_urdf_file, model_from_urdf_str};

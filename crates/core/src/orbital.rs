@@ -21,8 +21,8 @@
 
 use nalgebra::DVector;
 
-use crate::algorithms::jacobian::{frame_jacobian_transpose_mul, jacobian_from_poses};
-use crate::algorithms::kinematics::{frame_pose, poses};
+use crate::algorithms::jacobian::{jacobian_from_poses, transpose_mul_from_poses};
+use crate::algorithms::kinematics::poses;
 use crate::algorithms::momentum::locked_inertia_derivative_after_composites;
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -96,7 +96,7 @@ impl OrbitalRobot {
         if !orbital.is_floating() {
             return Err(Error::NeedsFloatingBase("the orbital robot model"));
         }
-        let model = orbital.clone().with_gravity(Vec3::zeros());
+        let model = orbital.clone().with_gravity(Vec3::zeros())?;
         let ee = model.frame_id(ee_frame)?;
         let n = model.nq();
         Ok(Self {
@@ -161,7 +161,7 @@ impl OrbitalRobot {
         self.moving_at = None;
         poses(&self.model, &mut self.data, q);
         let scratch = self.lp.jgt_fe.as_mut_slice();
-        Ok(frame_jacobian_transpose_mul(
+        Ok(transpose_mul_from_poses(
             &self.model,
             &self.data,
             self.ee,
@@ -192,7 +192,8 @@ impl<'a> Configured<'a> {
     /// Pose of the end-effector frame in `{B}` at this configuration.
     pub fn ee_pose(&self) -> Se3 {
         let r = &*self.robot;
-        frame_pose(&r.model, &r.data, r.ee)
+        let f = &r.model.frames()[r.ee.index()];
+        r.data.o_m_i[f.body].compose(&f.placement)
     }
 
     /// The joint positions of this configuration.

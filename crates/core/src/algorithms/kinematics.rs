@@ -11,6 +11,7 @@ use crate::spatial::{Motion, Se3};
 
 /// Poses of every body in the root frame (`data.li_m_i`, `data.o_m_i`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     Ok(())
@@ -23,6 +24,7 @@ pub fn forward_kinematics_velocity(
     q: &[f64],
     v: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     poses(model, data, q);
@@ -38,6 +40,7 @@ pub fn forward_kinematics_acceleration(
     v: &[f64],
     a: &[f64],
 ) -> Result<()> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
@@ -46,8 +49,8 @@ pub fn forward_kinematics_acceleration(
     data.a[0] = base_motion(model, a);
     for i in 1..model.nbodies() {
         let k = model.v_index(i);
-        let s = model.joints[i].subspace();
-        let ap = model.shapes[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents[i]]);
+        let s = model.joints()[i].subspace();
+        let ap = model.shapes()[i].act_inv_motion(&data.li_m_i[i], &data.a[model.parents()[i]]);
         data.a[i] = ap + s * a[k] + data.v[i].cross_motion(&(s * v[k]));
     }
     Ok(())
@@ -70,8 +73,9 @@ pub(crate) fn poses(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.nbodies() {
         // Parents come before their children: `g` is final when body `i` is reached.
         let (done, rest) = data.o_m_i.split_at_mut(i);
-        let g = &done[model.parents[i]];
-        let (li, oi) = match model.shapes[i].pose_and_compose(&model.placements[i], q[i - 1], g) {
+        let g = &done[model.parents()[i]];
+        let (li, oi) = match model.shapes()[i].pose_and_compose(&model.placements()[i], q[i - 1], g)
+        {
             Some(poses) => poses,
             None => {
                 let li = model.joint_pose(i, q[i - 1]);
@@ -96,45 +100,41 @@ pub(crate) fn local_poses(model: &Model, data: &mut Data, q: &[f64]) {
 pub(crate) fn velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.v[0] = base_motion(model, v);
     for i in 1..model.nbodies() {
-        let shape = model.shapes[i];
-        let vp = shape.act_inv_motion(&data.li_m_i[i], &data.v[model.parents[i]]);
-        data.v[i] = shape.add_motion(&model.joints[i], vp, v[model.v_index(i)]);
+        let shape = model.shapes()[i];
+        let vp = shape.act_inv_motion(&data.li_m_i[i], &data.v[model.parents()[i]]);
+        data.v[i] = shape.add_motion(&model.joints()[i], vp, v[model.v_index(i)]);
     }
 }
 
 /// Poses of every named frame in the root frame (`data.o_m_f`), after forward kinematics.
-pub fn update_frames(model: &Model, data: &mut Data) {
-    for (k, f) in model.frames.iter().enumerate() {
+pub fn update_frames(model: &Model, data: &mut Data) -> Result<()> {
+    model.check(data)?;
+    for (k, f) in model.frames().iter().enumerate() {
         data.o_m_f[k] = data.o_m_i[f.body].compose(&f.placement);
     }
+    Ok(())
 }
 
 /// Pose of a frame in the root frame, after forward kinematics.
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Se3 {
-    let f = &model.frames[frame.0];
-    data.o_m_i[f.body].compose(&f.placement)
+pub fn frame_pose(model: &Model, data: &Data, frame: FrameId) -> Result<Se3> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(data.o_m_i[f.body].compose(&f.placement))
 }
 
 /// Body twist of a frame (in the frame), after [`forward_kinematics_velocity`].
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames[frame.0];
-    f.placement.act_inv_motion(&data.v[f.body])
+pub fn frame_twist(model: &Model, data: &Data, frame: FrameId) -> Result<Motion> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(f.placement.act_inv_motion(&data.v[f.body]))
 }
 
 /// Body acceleration of a frame (in the frame), after [`forward_kinematics_acceleration`].
-///
-/// # Panics
-/// If `frame` is not a frame of `model` (ids from [`Model::frame_id`] always are).
 #[inline]
-pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Motion {
-    let f = &model.frames[frame.0];
-    f.placement.act_inv_motion(&data.a[f.body])
+pub fn frame_acceleration(model: &Model, data: &Data, frame: FrameId) -> Result<Motion> {
+    model.check(data)?;
+    let f = model.frame(frame)?;
+    Ok(f.placement.act_inv_motion(&data.a[f.body]))
 }

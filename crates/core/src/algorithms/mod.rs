@@ -1,5 +1,12 @@
 //! Recursive rigid-body algorithms, one per file, as free functions
-//! `algorithm(&model, &mut data, inputs…)` that write their results into [`Data`](crate::Data).
+//! `algorithm(&model, &mut data, inputs…)` that write their results into [`Data`](crate::Data),
+//! each into its own field (RNEA into `data.tau`, the bias into `data.nle`, gravity into
+//! `data.g`, ABA into `data.ddq`, CRBA into `data.m`, ...).
+//!
+//! Every one of them first checks that `data` was allocated for `model`
+//! ([`Model::check`](crate::Model::check), [`Error::DataMismatch`](crate::Error::DataMismatch)
+//! otherwise) and that a [`FrameId`](crate::FrameId) it is given names a frame of `model`
+//! ([`Error::ForeignFrame`](crate::Error::ForeignFrame) otherwise).
 //!
 //! Inputs are slices: `q` of length `nq`, `v`, `a`, `tau` of length `nv`. For a floating base
 //! the base pose `g_b` enters only through gravity and is passed where gravity matters.
@@ -47,5 +54,5 @@ pub(crate) fn check_v(model: &Model, what: &'static str, v: &[f64]) -> Result<()
 /// gravity-offset trick of Featherstone (RNEA, ABA).
 #[inline]
 pub(crate) fn gravity_offset(model: &Model, base: &Se3) -> Motion {
-    Motion::new(-(base.rot.tr_mul(&model.gravity)), Vec3::zeros())
+    Motion::new(-(base.rot.tr_mul(model.gravity())), Vec3::zeros())
 }

@@ -17,6 +17,7 @@ use crate::validate::check_len;
 /// Spatial momentum at the root, in the root frame (force-first layout); also in
 /// `data.momentum`. For a fixed base it is the arm's momentum about the base frame.
 pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<Force> {
+    model.check(data)?;
     check_q(model, q)?;
     check_v(model, "v", v)?;
     poses(model, data, q);
@@ -28,7 +29,7 @@ pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<
 pub(crate) fn momentum_after_velocities(model: &Model, data: &mut Data) -> Force {
     let mut p = Force::zero();
     for i in 0..model.nbodies() {
-        let h = model.inertias[i].apply(&data.v[i]);
+        let h = model.inertias()[i].apply(&data.v[i]);
         p += data.o_m_i[i].act_force(&h);
     }
     data.momentum = p;
@@ -37,6 +38,7 @@ pub(crate) fn momentum_after_velocities(model: &Model, data: &mut Data) -> Force
 
 /// Locked inertia `M_b(q)` (6x6, at the root, in the root frame); also in `data.m_b`.
 pub fn locked_inertia(model: &Model, data: &mut Data, q: &[f64]) -> Result<Mat6> {
+    model.check(data)?;
     check_q(model, q)?;
     poses(model, data, q);
     composite_inertias(model, data);
@@ -51,6 +53,7 @@ pub fn locked_inertia_derivative(
     q: &[f64],
     qd: &[f64],
 ) -> Result<Mat6> {
+    model.check(data)?;
     check_q(model, q)?;
     check_len("qd", qd, model.nq())?;
     poses(model, data, q);

@@ -10,8 +10,6 @@
 //!   the orbital robot's model accelerations `(V̇_b*, q̈*)`; keeps `g_b`, `V_b` and `q` for any
 //!   vehicle.
 
-use nalgebra::DVector;
-
 use crate::error::{Error, Result};
 use crate::hls::facility::VehicleFacility;
 use crate::hls::{
@@ -51,7 +49,6 @@ impl M2 {
         Ok(Self {
             paper: PaperMap {
                 vm_lp: LpData::new(vm)?,
-                gravity: DVector::zeros(vm.nv()),
             },
             validator: config.validator(vm, true),
             map: config.vehicle_map,
@@ -82,11 +79,10 @@ fn set_orbital_base<'a>(
     }
 }
 
-/// The vehicle-manipulator's own decoupling and gravity, for the paper's map.
+/// The vehicle-manipulator's own decoupling, for the paper's map.
 #[derive(Clone, Debug)]
 struct PaperMap {
     vm_lp: LpData,
-    gravity: DVector<f64>,
 }
 
 impl PaperMap {
@@ -105,11 +101,11 @@ impl PaperMap {
         shape_bias(&f.model, &mut f.data, &mut self.vm_lp, m.qd);
         let f_bar = theorem2_total_wrench(orb_lp, &self.vm_lp, m.qd, &c.f_b_hat, &m.f_e);
         vehicle_gravity(&f.model, &mut f.data, &v.pose, m.q)?;
-        self.gravity.copy_from(&f.data.tau);
-        cmd.vehicle_wrench = f_bar + Force::from_slice(&self.gravity.as_slice()[..6]);
+        let gravity = f.data.g.as_slice();
+        cmd.vehicle_wrench = f_bar + Force::from_slice(&gravity[..6]);
         theorem1_vehicle(
             &self.vm_lp,
-            self.gravity.as_slice(),
+            gravity,
             orb_lp.qdd.as_slice(),
             &f_bar,
             &m.f_e,

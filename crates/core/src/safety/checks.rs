@@ -40,7 +40,7 @@ pub(super) struct Checker {
 impl Checker {
     /// The checks of `facility` (its URDF limits scaled by `config`).
     pub fn new(facility: &Model, config: SafetyConfig, setpoints: bool) -> Self {
-        let limits = &facility.limits;
+        let limits = facility.limits();
         let n = limits.len();
         let velocity =
             DVector::from_iterator(n, limits.iter().map(|l| l.velocity * config.velocity_scale));

@@ -63,7 +63,7 @@ impl SafeHold {
         if generalized_gravity(&self.facility, &mut self.data, &base, m.q).is_err() {
             return;
         }
-        let g = self.data.tau.as_slice();
+        let g = self.data.g.as_slice();
         let off = self.facility.base_dofs();
         let qd_ok = m.qd.len() == n;
         for i in 0..n {

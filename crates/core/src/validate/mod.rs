@@ -105,7 +105,7 @@ impl Validator {
     /// position `[lower − widen, upper + widen]` (a negative `widen` narrows it); a vehicle
     /// measurement is required when `needs_vehicle`.
     pub fn new(facility: &Model, widen: f64, needs_vehicle: bool) -> Self {
-        let limits = &facility.limits;
+        let limits = facility.limits();
         let n = limits.len();
         let lower = DVector::from_iterator(n, limits.iter().map(|l| l.lower));
         let upper = DVector::from_iterator(n, limits.iter().map(|l| l.upper));

@@ -6,6 +6,7 @@
 //! `Ok` command is finite; the supervisor always returns a finite command within the torque
 //! limits.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use common::{asset, lwr4, orbital_lwr4};

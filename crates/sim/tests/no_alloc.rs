@@ -4,7 +4,7 @@
 
 mod common;
 // The counting allocator of the workspace's own allocation tests.
-#[path = "../../../tests/counting_alloc/mod.rs"]
+#[path = "../../core/tests/counting_alloc/mod.rs"]
 mod counting_alloc;
 
 use common::scenario_path;

@@ -19,7 +19,7 @@ T1 = "scenario1_lwr4"
 T2 = "scenario1_impedance"
 T1_SERIES = frozenset({"q", "ref_q", "base_pose", "ref_base_pose"})
 T2_SERIES = frozenset({"base_pose", "ref_base_pose", "locked_velocity", "ref_locked_velocity"})
-# Link factors of the known, different OGFM arm (as tests/theorems.rs).
+# Link factors of the known, different OGFM arm (as crates/core/tests/theorems.rs).
 FACTORS = (1.4, 0.6, 1.25, 0.75, 1.35, 0.65, 1.2, 0.8)
 
 
@@ -135,7 +135,7 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
 
 `scenario1_lwr4` under M1 for {st.d_t1:g} s. "Known" means the HLS's model of the facility arm
 (`facility.arm_urdf`) is an LWR-4 whose link masses, centres of mass and inertias differ from the
-orbital arm's by up to ±40 % (the same factors as `tests/theorems.rs`), and the facility is that
+orbital arm's by up to ±40 % (the same factors as `crates/core/tests/theorems.rs`), and the facility is that
 arm exactly; "unknown" errors are `facility.errors` (the true arm differs from the HLS's model).
 Ideal sensors: no noise, bias, quantization, F/T contact threshold or measurement delay; joint
 velocities by differencing.

@@ -6,13 +6,13 @@ mod counting_alloc;
 
 use counting_alloc::{allocations, Counting};
 
-use orbhls::algorithms::*;
-use orbhls::hls::{
+use orbhls_core::algorithms::*;
+use orbhls_core::hls::{
     Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap,
     VehicleMeasurement, M1, M2, M3,
 };
-use orbhls::spatial::Vec3;
-use orbhls::{Data, Error, Force, FrameId, Model, Motion, Se3};
+use orbhls_core::spatial::Vec3;
+use orbhls_core::{Data, Error, Force, FrameId, Model, Motion, Se3};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

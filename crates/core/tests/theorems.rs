@@ -11,15 +11,17 @@
 mod common;
 
 use common::{lwr4, orbital_lwr4, pose_error, rel_err, rkmk4};
-use orbhls::algorithms::{aba, frame_jacobian};
-use orbhls::hls::{Hls, HlsConfig, Measurement, ObswCommand, VehicleMap, VehicleMeasurement, M2};
-use orbhls::lp::{
+use orbhls_core::algorithms::{aba, frame_jacobian};
+use orbhls_core::hls::{
+    Hls, HlsConfig, Measurement, ObswCommand, VehicleMap, VehicleMeasurement, M2,
+};
+use orbhls_core::lp::{
     connection_times, decouple, model_accelerations, set_base_twist, set_momentum_map, shape_bias,
     LpData,
 };
-use orbhls::maps::theorem1_fixed;
-use orbhls::spatial::{Mat3, Vec3};
-use orbhls::{Data, Force, FrameId, Inertia, Model, Motion, Se3};
+use orbhls_core::maps::theorem1_fixed;
+use orbhls_core::spatial::{Mat3, Vec3};
+use orbhls_core::{Data, Force, FrameId, Inertia, Model, Motion, Se3};
 
 const DT: f64 = 1e-3;
 const STEPS: usize = 2000;

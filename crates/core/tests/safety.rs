@@ -10,14 +10,14 @@
 mod common;
 
 use common::{lwr4, orbital_lwr4};
-use orbhls::algorithms::{aba, generalized_gravity};
-use orbhls::hls::{
+use orbhls_core::algorithms::{aba, generalized_gravity};
+use orbhls_core::hls::{
     FacilityCommand, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap, VehicleMeasurement, M1,
     M2, M3,
 };
-use orbhls::safety::{Fault, Quantity, SafetyConfig, Supervisor};
-use orbhls::spatial::Vec3;
-use orbhls::{Data, Error, Force, Model, Motion, Se3};
+use orbhls_core::safety::{Fault, Quantity, SafetyConfig, Supervisor};
+use orbhls_core::spatial::Vec3;
+use orbhls_core::{Data, Error, Force, Model, Motion, Se3};
 
 const DT: f64 = 1e-3;
 const Q0: [f64; 7] = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
@@ -220,7 +220,7 @@ fn assert_stays_latched(l: &mut Loop, fault: &Fault) {
     assert!(l.sup.observe(&measurement(&l.q, &l.qd)).is_err());
 }
 
-fn assert_refused(r: orbhls::Result<()>, quantity: &str) {
+fn assert_refused(r: orbhls_core::Result<()>, quantity: &str) {
     match r {
         Err(Error::SafetyFaultPersists { quantity: q, .. }) => {
             assert_eq!(q, quantity)
@@ -515,23 +515,23 @@ struct Upset {
     inner: M1,
     at: usize,
     k: usize,
-    state: orbhls::hls::OrbitalState,
+    state: orbhls_core::hls::OrbitalState,
 }
 
 impl Hls for Upset {
-    fn method(&self) -> orbhls::hls::Method {
+    fn method(&self) -> orbhls_core::hls::Method {
         self.inner.method()
     }
-    fn validator(&self) -> &orbhls::hls::Validator {
+    fn validator(&self) -> &orbhls_core::hls::Validator {
         self.inner.validator()
     }
-    fn reset_checked(&mut self, r: orbhls::hls::CheckedReset<'_>) -> orbhls::Result<()> {
+    fn reset_checked(&mut self, r: orbhls_core::hls::CheckedReset<'_>) -> orbhls_core::Result<()> {
         self.inner.reset_checked(r)
     }
     fn observe_checked(
         &mut self,
-        m: orbhls::hls::CheckedMeasurement<'_>,
-    ) -> orbhls::Result<&orbhls::hls::OrbitalState> {
+        m: orbhls_core::hls::CheckedMeasurement<'_>,
+    ) -> orbhls_core::Result<&orbhls_core::hls::OrbitalState> {
         self.state = self.inner.observe_checked(m)?.clone();
         if self.k >= self.at {
             self.state.momentum_map.lin.x += 2.0;
@@ -540,13 +540,13 @@ impl Hls for Upset {
     }
     fn step_checked(
         &mut self,
-        p: orbhls::hls::CheckedPeriod<'_>,
-    ) -> orbhls::Result<&FacilityCommand> {
+        p: orbhls_core::hls::CheckedPeriod<'_>,
+    ) -> orbhls_core::Result<&FacilityCommand> {
         self.observe_checked(p.measurement())?;
         self.k += 1;
         self.inner.step_checked(p)
     }
-    fn state(&self) -> &orbhls::hls::OrbitalState {
+    fn state(&self) -> &orbhls_core::hls::OrbitalState {
         &self.state
     }
 }

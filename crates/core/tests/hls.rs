@@ -4,13 +4,13 @@
 mod common;
 
 use common::{lwr4, orbital_lwr4, pose_error, rel_err, rkmk4, Rng};
-use orbhls::algorithms::{aba, frame_jacobian};
-use orbhls::hls::{
+use orbhls_core::algorithms::{aba, frame_jacobian};
+use orbhls_core::hls::{
     Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, OrbitalState,
     VehicleMeasurement, M1,
 };
-use orbhls::spatial::Vec3;
-use orbhls::{Data, Error, Force, Model, ModelError, Motion, Se3};
+use orbhls_core::spatial::Vec3;
+use orbhls_core::{Data, Error, Force, Model, ModelError, Motion, Se3};
 
 const DT: f64 = 1e-3;
 const SUBSTEPS: usize = 4;
@@ -170,7 +170,7 @@ fn gaussian(rng: &mut Rng) -> f64 {
 /// Bound of M1 at a 1 kHz zero-order hold against the reference orbital robot at the same
 /// hold, over 2 s with a push: q 1e-3 rad, q̇ 3e-3 rad/s, g_b 1.5e-4 (rad or m), V_b 2e-4
 /// (relative to max(1, |V_b|)). The hold makes the error first order in the period (the map is
-/// exact in continuous time, tests/theorems.rs); the measured errors are printed. Facility
+/// exact in continuous time, crates/core/tests/theorems.rs); the measured errors are printed. Facility
 /// arms: the orbital arm, its links' inertias off by up to ±40 %, and its links 20 % longer.
 #[test]
 fn m1_at_1khz_zoh_tracks_the_reference_within_stated_bound() {
@@ -229,7 +229,7 @@ fn perturbed_lwr4() -> Model {
         let f = factors[i % factors.len()];
         let com = inertia.com().component_mul(&Vec3::new(f, 2.0 - f, f));
         let ic = inertia.inertia_at_com() * (2.0 - f);
-        e.set_inertia(i, orbhls::Inertia::from_com(inertia.mass * f, com, ic))
+        e.set_inertia(i, orbhls_core::Inertia::from_com(inertia.mass * f, com, ic))
             .unwrap();
     }
     e.build().unwrap()
@@ -471,7 +471,7 @@ fn p1_on_a_vehicle_checks_its_inputs_like_every_modality() {
         HlsConfig::default(),
     )
     .unwrap();
-    assert_eq!(p1.method(), orbhls::hls::Method::P1);
+    assert_eq!(p1.method(), orbhls_core::hls::Method::P1);
     let q = Q0.to_vec();
     let qd = vec![0.05; 7];
     let v0 = Motion::new(Vec3::new(0.01, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.02));

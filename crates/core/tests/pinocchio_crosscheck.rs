@@ -1,14 +1,14 @@
 //! Cross-check against Pinocchio 4 on the LWR-4, fixed and floating (random states stored by
-//! `tests/reference/pinocchio_fixtures.py` in `tests/fixtures/pinocchio_lwr4.json`).
+//! `crates/core/tests/reference/pinocchio_fixtures.py` in `crates/core/tests/fixtures/pinocchio_lwr4.json`).
 //! Tolerance: 1e-9 relative to max(1, |reference|).
 
 mod common;
 
 use common::{assert_close, lwr4, orbital_lwr4, rows};
 use nalgebra::{DMatrix, Matrix4};
-use orbhls::algorithms::*;
-use orbhls::lp::{decouple, set_base_twist, LpData};
-use orbhls::{Data, Model, Motion, Se3};
+use orbhls_core::algorithms::*;
+use orbhls_core::lp::{decouple, set_base_twist, LpData};
+use orbhls_core::{Data, Model, Motion, Se3};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;

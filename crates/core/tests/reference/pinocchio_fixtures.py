@@ -1,12 +1,12 @@
 """Reference fixtures for the rigid-body dynamics of the KUKA LWR-4 models, from Pinocchio.
 
-Writes ``tests/fixtures/pinocchio_lwr4.json`` with random states and the quantities an
+Writes ``crates/core/tests/fixtures/pinocchio_lwr4.json`` with random states and the quantities an
 independent rigid-body library computes for them, for the Rust tests to compare against.
 
 Run from the repository root (the paths are resolved relative to this file, so any working
 directory works):
 
-    python tests/reference/pinocchio_fixtures.py
+    python crates/core/tests/reference/pinocchio_fixtures.py
 
 Needs the pip packages ``pin`` (Pinocchio, written against 4.1) and ``numpy``.
 
@@ -48,11 +48,11 @@ GRAVITY = np.array([0.0, 0.0, -9.81])
 LIMIT_SCALE = 0.9
 TOOL_FRAME = "tool"
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 FIXED_URDF = os.path.join(ROOT, "assets", "lwr4.urdf")
 FLOATING_URDF = os.path.join(ROOT, "assets", "orbital_lwr4.urdf")
-OUTPUT = os.path.join(ROOT, "tests", "fixtures", "pinocchio_lwr4.json")
-SCRIPT_REL = "tests/reference/pinocchio_fixtures.py"
+OUTPUT = os.path.join(ROOT, "crates", "core", "tests", "fixtures", "pinocchio_lwr4.json")
+SCRIPT_REL = "crates/core/tests/reference/pinocchio_fixtures.py"
 
 
 def check(cond, what):

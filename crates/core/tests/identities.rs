@@ -14,10 +14,10 @@ mod common;
 
 use common::{assert_close, random_model, rows, Rng};
 use nalgebra::DMatrix;
-use orbhls::algorithms::*;
-use orbhls::linalg::cholesky_in_place;
-use orbhls::spatial::{exp_se3, log_se3};
-use orbhls::{Data, Model, Motion, Se3};
+use orbhls_core::algorithms::*;
+use orbhls_core::linalg::cholesky_in_place;
+use orbhls_core::spatial::{exp_se3, log_se3};
+use orbhls_core::{Data, Model, Motion, Se3};
 use proptest::prelude::*;
 
 fn state(model: &Model, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Se3) {
@@ -115,7 +115,7 @@ proptest! {
         let mut data = Data::new(&model);
         let (q, _, _, _) = state(&model, seed);
         let ee = model.frame_id("ee").unwrap();
-        let f = orbhls::Force::from_slice(&Rng(seed).vec(6, -2.0, 2.0));
+        let f = orbhls_core::Force::from_slice(&Rng(seed).vec(6, -2.0, 2.0));
         frame_jacobian(&model, &mut data, &q, ee).unwrap();
         let fv = f.to_vec6();
         let want: Vec<f64> = (0..model.nv()).map(|c| (0..6).map(|r| data.j[(r, c)] * fv[r]).sum()).collect();

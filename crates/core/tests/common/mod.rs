@@ -4,16 +4,21 @@
 use std::path::PathBuf;
 
 use nalgebra::DMatrix;
-use orbhls::spatial::{exp_se3, exp_so3, Mat3, Vec3};
-use orbhls::{
+use orbhls_core::spatial::{exp_se3, exp_so3, Mat3, Vec3};
+use orbhls_core::{
     model_from_urdf_file, Inertia, JointKind, JointLimits, Model, ModelBuilder, Motion, Root, Se3,
 };
 
 /// Path of a file in `assets/`.
 pub fn asset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("assets")
-        .join(name)
+    // The core's tests run from `crates/core`; the root crate's include this module too.
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let root = if here.join("assets").is_dir() {
+        here
+    } else {
+        here.join("../..")
+    };
+    root.join("assets").join(name)
 }
 
 /// The fixed-base LWR-4.
@@ -221,5 +226,7 @@ where
 
 /// Distance between two poses: `|log(a⁻¹ b)|` (mixed rad and m, as in `docs/method.md` § Conventions).
 pub fn pose_error(a: &Se3, b: &Se3) -> f64 {
-    orbhls::spatial::log_se3(&a.inv_compose(b)).to_vec6().norm()
+    orbhls_core::spatial::log_se3(&a.inv_compose(b))
+        .to_vec6()
+        .norm()
 }

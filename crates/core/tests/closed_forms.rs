@@ -14,8 +14,8 @@
 //! initial values, relative to those values.
 
 use nalgebra::{Matrix2, Matrix3, Matrix6, Rotation3, Vector2, Vector3, Vector6};
-use orbhls::algorithms::*;
-use orbhls::{Data, Inertia, JointKind, JointLimits, Model, ModelBuilder, Root, Se3};
+use orbhls_core::algorithms::*;
+use orbhls_core::{Data, Inertia, JointKind, JointLimits, Model, ModelBuilder, Root, Se3};
 
 const TOL: f64 = 1e-12;
 /// Drift allowed on the conserved quantities of the RK4 run.

@@ -7,10 +7,10 @@ mod counting_alloc;
 
 use counting_alloc::{allocations, Counting};
 
-use orbhls::hls::{Hls, HlsConfig, Measurement, ObswCommand, VehicleMeasurement, M1, M2, M3};
-use orbhls::safety::{SafetyConfig, Supervisor};
-use orbhls::spatial::Vec3;
-use orbhls::{Force, Model, Motion, Se3};
+use orbhls_core::hls::{Hls, HlsConfig, Measurement, ObswCommand, VehicleMeasurement, M1, M2, M3};
+use orbhls_core::safety::{SafetyConfig, Supervisor};
+use orbhls_core::spatial::Vec3;
+use orbhls_core::{Force, Model, Motion, Se3};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

@@ -6,17 +6,17 @@
 mod common;
 
 use common::{assert_close, lwr4, orbital_lwr4, random_model};
-use orbhls::algorithms::{
+use orbhls_core::algorithms::{
     aba, bias_forces, crba, forward_kinematics, forward_kinematics_acceleration,
     forward_kinematics_velocity, frame_acceleration, frame_jacobian,
     frame_jacobian_time_derivative, frame_jacobian_transpose_mul, frame_pose, frame_twist,
     generalized_gravity, kinetic_energy, locked_inertia, locked_inertia_derivative, momentum,
     potential_energy, rnea, spatial_frame_jacobian, update_frames,
 };
-use orbhls::lp::{decouple, LpData};
-use orbhls::maps::{general_vehicle_map, theorem1_fixed, vehicle_gravity};
-use orbhls::spatial::Vec3;
-use orbhls::{Data, Error, Force, FrameId, Model, Se3};
+use orbhls_core::lp::{decouple, LpData};
+use orbhls_core::maps::{general_vehicle_map, theorem1_fixed, vehicle_gravity};
+use orbhls_core::spatial::Vec3;
+use orbhls_core::{Data, Error, Force, FrameId, Model, Se3};
 
 type Outcome = (&'static str, Result<(), Error>);
 
@@ -224,7 +224,7 @@ fn each_algorithm_writes_its_own_output() {
         let v: Vec<f64> = (0..nv).map(|i| 0.2 + 0.05 * i as f64).collect();
         let a: Vec<f64> = (0..nv).map(|i| -0.1 + 0.03 * i as f64).collect();
         let base = Se3::new(
-            orbhls::spatial::exp_so3(&Vec3::new(0.2, -0.1, 0.3)),
+            orbhls_core::spatial::exp_so3(&Vec3::new(0.2, -0.1, 0.3)),
             Vec3::zeros(),
         );
         let alone = |run: &dyn Fn(&mut Data)| {

@@ -8,9 +8,9 @@
 mod common;
 
 use common::{assert_close, random_model, Rng};
-use orbhls::algorithms::*;
-use orbhls::lp::*;
-use orbhls::{Data, Force, Model, Motion, Se3};
+use orbhls_core::algorithms::*;
+use orbhls_core::lp::*;
+use orbhls_core::{Data, Force, Model, Motion, Se3};
 use proptest::prelude::*;
 
 /// `ṗ` from the body momenta (independent of the decoupling code).

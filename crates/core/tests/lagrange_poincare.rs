@@ -63,8 +63,8 @@ proptest! {
         set_base_twist(&mut lp, &g_b, &Motion::from_slice(&v[..6]), qd);
         shape_bias(&model, &mut data, &mut lp, qd);
         model_accelerations(&mut lp, &tau_hat, &f_b_hat, &f_e);
-        assert_close("q̈* = ABA q̈", lp.qdd.as_slice(), &acc[6..], 1e-10);
-        assert_close("V̇_b* = ABA V̇_b", lp.vdot_b.to_vec6().as_slice(), &acc[..6], 1e-10);
+        assert_close("q̈* = ABA q̈", lp.qdd().as_slice(), &acc[6..], 1e-10);
+        assert_close("V̇_b* = ABA V̇_b", lp.vdot_b().to_vec6().as_slice(), &acc[..6], 1e-10);
 
         let mut r7 = vec![0.0; n];
         shape_residual(&lp, &acc[6..], &tau_hat, &f_b_hat, &f_e, &mut r7);
@@ -76,13 +76,13 @@ proptest! {
         assert_close("eq. (5) residual", r5.to_vec6().as_slice(), &[0.0; 6], 1e-10 * (1.0 + p_dot.to_vec6().norm()));
 
         // μ = V_b + A_l q̇ round-trips through the momentum map, and 𝒥 = Ad^{-T} M_b μ.
-        let jm = lp.momentum_map;
+        let jm = lp.momentum_map();
         set_momentum_map(&mut lp, &g_b, &jm, qd);
-        assert_close("V_b from 𝒥", lp.v_b.to_vec6().as_slice(), &v[..6], 1e-10);
+        assert_close("V_b from 𝒥", lp.v_b().to_vec6().as_slice(), &v[..6], 1e-10);
         let p = momentum(&model, &mut data, &q, &v).unwrap();
-        assert_close("p = M_b μ", lp.p.to_vec6().as_slice(), p.to_vec6().as_slice(), 1e-10);
+        assert_close("p = M_b μ", lp.p().to_vec6().as_slice(), p.to_vec6().as_slice(), 1e-10);
         // Ṁ_b came along with the decoupling.
         let dm = locked_inertia_derivative(&model, &mut data, &q, qd).unwrap();
-        assert_close("Ṁ_b", lp.dm_b.as_slice(), dm.as_slice(), 1e-14);
+        assert_close("Ṁ_b", lp.dm_b().as_slice(), dm.as_slice(), 1e-14);
     }
 }

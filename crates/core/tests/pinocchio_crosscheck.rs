@@ -122,17 +122,17 @@ fn check_case(model: &Model, case: &Value, base: &Se3, floating: bool) {
         );
         let mut lp = LpData::new(model).unwrap();
         decouple(model, &mut data, &mut lp, &q, None, tool).unwrap();
-        assert_close("A_l", &rows(&lp.a_l), &flat(&case["A_l"]), TOL);
+        assert_close("A_l", &rows(lp.a_l()), &flat(&case["A_l"]), TOL);
         assert_close(
             "Lambda_q",
-            &rows(&lp.lambda_q),
+            &rows(lp.lambda_q()),
             &flat(&case["Lambda_q"]),
             TOL,
         );
         set_base_twist(&mut lp, base, &Motion::from_slice(&v[..6]), &v[6..]);
         assert_close(
             "p from LP",
-            lp.p.to_vec6().as_slice(),
+            lp.p().to_vec6().as_slice(),
             &vec(&case["momentum"]),
             TOL,
         );

@@ -203,7 +203,7 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
         r0.q.iter()
             .chain(&r0.qd)
             .copied()
-            .chain(lp.momentum_map.to_vec6().iter().copied())
+            .chain(lp.momentum_map().to_vec6().iter().copied())
             .collect();
     let mut run = Vec::new();
     let mut tau1 = vec![0.0; 7];
@@ -218,16 +218,16 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
                 let f_e = push(t);
                 shape_bias(&orbital, od, lp, qd);
                 model_accelerations(lp, &tau_hat, &f_b, &f_e);
-                theorem1_fixed(&ogfm, fd, q, qd, lp.qdd.as_slice(), &f_e, tool_f, &mut tau1)
+                theorem1_fixed(&ogfm, fd, q, qd, lp.qdd().as_slice(), &f_e, tool_f, &mut tau1)
                     .unwrap();
                 // The facility plant feels gravity and the push.
                 let gen = generalized_force(&ogfm, fd, q, &Force::zero(), &tau1, &f_e, tool_f);
                 aba(&ogfm, fd, &Se3::identity(), q, qd, &gen).unwrap();
-                let w_b = f_b + Force::from_vec6(&(lp.j_b.transpose() * f_e.to_vec6()));
+                let w_b = f_b + Force::from_vec6(&(lp.j_b().transpose() * f_e.to_vec6()));
                 let mut dz = qd.to_vec();
                 dz.extend_from_slice(fd.ddq.as_slice());
                 dz.extend_from_slice(g.act_force(&w_b).to_vec6().as_slice());
-                (lp.v_b, dz)
+                (lp.v_b(), dz)
             };
         let (v_b, _) = field(&g, &z, k as f64 * DT, &mut lp, &mut od, &mut fd);
         run.push(Sample {
@@ -235,7 +235,7 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
             q: z[..7].to_vec(),
             qd: z[7..14].to_vec(),
             v_b,
-            mu: lp.mu,
+            mu: lp.mu(),
         });
         if k == STEPS {
             break;

@@ -434,7 +434,7 @@ impl PyModel {
         self.needs_floating("mechanical_connection")?;
         let q = self.q(q)?;
         let root = self.model.root_frame_id();
-        let a_l = self.with_lp(py, "mechanical_connection", q, root, |lp| lp.a_l.clone())?;
+        let a_l = self.with_lp(py, "mechanical_connection", q, root, |lp| lp.a_l().clone())?;
         Ok(dmat_out(py, &a_l))
     }
 
@@ -447,7 +447,7 @@ impl PyModel {
         self.needs_floating("reduced_inertia")?;
         let q = self.q(q)?;
         let root = self.model.root_frame_id();
-        let l = self.with_lp(py, "reduced_inertia", q, root, |lp| lp.lambda_q.clone())?;
+        let l = self.with_lp(py, "reduced_inertia", q, root, |lp| lp.lambda_q().clone())?;
         Ok(dmat_out(py, &l))
     }
 
@@ -462,7 +462,7 @@ impl PyModel {
         self.needs_floating("generalized_jacobian")?;
         let q = self.q(q)?;
         let fid = self.frame(frame)?;
-        let j_g = self.with_lp(py, "generalized_jacobian", q, fid, |lp| lp.j_g.clone())?;
+        let j_g = self.with_lp(py, "generalized_jacobian", q, fid, |lp| lp.j_g().clone())?;
         Ok(dmat_out(py, &j_g))
     }
 

@@ -48,47 +48,47 @@ use crate::validate::check_len;
 #[derive(Clone, Debug)]
 pub struct LpData {
     /// Locked inertia `M_b` (6x6, at `{B}`).
-    pub m_b: Mat6,
+    pub(crate) m_b: Mat6,
     /// `M_b` factored for solves.
     pub(crate) m_b_solve: LockedInertiaSolve,
     /// `Ṁ_b(q, q̇)`, filled by [`decouple`] when asked for.
-    pub dm_b: Mat6,
+    pub(crate) dm_b: Mat6,
     /// Coupling inertia `M_bq` (6 x n).
-    pub m_bq: DMatrix<f64>,
+    pub(crate) m_bq: DMatrix<f64>,
     /// Mechanical connection `A_l = M_b⁻¹ M_bq` (6 x n).
-    pub a_l: DMatrix<f64>,
+    pub(crate) a_l: DMatrix<f64>,
     /// Reduced inertia `Λ_q = M_q − M_bqᵀ A_l` (n x n).
-    pub lambda_q: DMatrix<f64>,
+    pub(crate) lambda_q: DMatrix<f64>,
     /// Cholesky factor of `Λ_q` (lower triangle).
     pub(crate) lambda_chol: DMatrix<f64>,
     /// Base part `J_b = Ad_{g_e}⁻¹` of the frame Jacobian (6x6).
-    pub j_b: Mat6,
+    pub(crate) j_b: Mat6,
     /// Joint part `J` of the frame Jacobian (6 x n).
-    pub j: DMatrix<f64>,
+    pub(crate) j: DMatrix<f64>,
     /// Generalized Jacobian `J_g = J − J_b A_l` (6 x n).
-    pub j_g: DMatrix<f64>,
+    pub(crate) j_g: DMatrix<f64>,
     /// Base twist `V_b = μ − A_l q̇` (in `{B}`).
-    pub v_b: Motion,
+    pub(crate) v_b: Motion,
     /// Locked velocity `μ = M_b⁻¹ p`.
-    pub mu: Motion,
+    pub(crate) mu: Motion,
     /// Momentum at `{B}`, in `{B}`: `p = M_b μ`.
-    pub p: Force,
+    pub(crate) p: Force,
     /// Momentum map `𝒥 = Ad_{g_b}^{-T} p` (inertial frame).
-    pub momentum_map: Force,
+    pub(crate) momentum_map: Force,
     /// Base part `c_b` of the velocity bias (RNEA with zero acceleration, no gravity).
-    pub c_b: Force,
+    pub(crate) c_b: Force,
     /// Joint part `c_q` of the velocity bias.
-    pub c_q: DVector<f64>,
+    pub(crate) c_q: DVector<f64>,
     /// `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7).
-    pub b_q: DVector<f64>,
+    pub(crate) b_q: DVector<f64>,
     /// `J_bᵀ F_e`: the external wrench carried to `{B}` (set by the model accelerations).
-    pub jt_fe_b: Force,
+    pub(crate) jt_fe_b: Force,
     /// `J_gᵀ F_e`: the external wrench on the shape coordinates (eq. 7).
-    pub jgt_fe: DVector<f64>,
+    pub(crate) jgt_fe: DVector<f64>,
     /// The orbital robot's joint acceleration `q̈*`.
-    pub qdd: DVector<f64>,
+    pub(crate) qdd: DVector<f64>,
     /// The orbital robot's base acceleration `V̇_b*`.
-    pub vdot_b: Motion,
+    pub(crate) vdot_b: Motion,
     /// Scratch of length `nv`.
     pub(crate) v_full: DVector<f64>,
 }
@@ -124,6 +124,120 @@ impl LpData {
             vdot_b: Motion::zero(),
             v_full: DVector::zeros(n + 6),
         })
+    }
+
+    /// Locked inertia `M_b` (6x6, at `{B}`).
+    #[inline]
+    pub fn m_b(&self) -> Mat6 {
+        self.m_b
+    }
+
+    /// `Ṁ_b(q, q̇)`, filled by [`decouple`] when asked for.
+    #[inline]
+    pub fn dm_b(&self) -> Mat6 {
+        self.dm_b
+    }
+
+    /// Coupling inertia `M_bq` (6 x n).
+    #[inline]
+    pub fn m_bq(&self) -> &DMatrix<f64> {
+        &self.m_bq
+    }
+
+    /// Mechanical connection `A_l = M_b⁻¹ M_bq` (6 x n).
+    #[inline]
+    pub fn a_l(&self) -> &DMatrix<f64> {
+        &self.a_l
+    }
+
+    /// Reduced inertia `Λ_q = M_q − M_bqᵀ A_l` (n x n).
+    #[inline]
+    pub fn lambda_q(&self) -> &DMatrix<f64> {
+        &self.lambda_q
+    }
+
+    /// Base part `J_b = Ad_{g_e}⁻¹` of the frame Jacobian (6x6).
+    #[inline]
+    pub fn j_b(&self) -> Mat6 {
+        self.j_b
+    }
+
+    /// Joint part `J` of the frame Jacobian (6 x n).
+    #[inline]
+    pub fn j(&self) -> &DMatrix<f64> {
+        &self.j
+    }
+
+    /// Generalized Jacobian `J_g = J − J_b A_l` (6 x n).
+    #[inline]
+    pub fn j_g(&self) -> &DMatrix<f64> {
+        &self.j_g
+    }
+
+    /// Base twist `V_b = μ − A_l q̇` (in `{B}`).
+    #[inline]
+    pub fn v_b(&self) -> Motion {
+        self.v_b
+    }
+
+    /// Locked velocity `μ = M_b⁻¹ p`.
+    #[inline]
+    pub fn mu(&self) -> Motion {
+        self.mu
+    }
+
+    /// Momentum at `{B}`, in `{B}`: `p = M_b μ`.
+    #[inline]
+    pub fn p(&self) -> Force {
+        self.p
+    }
+
+    /// Momentum map `𝒥 = Ad_{g_b}^{-T} p` (inertial frame).
+    #[inline]
+    pub fn momentum_map(&self) -> Force {
+        self.momentum_map
+    }
+
+    /// Base part `c_b` of the velocity bias (RNEA with zero acceleration, no gravity).
+    #[inline]
+    pub fn c_b(&self) -> Force {
+        self.c_b
+    }
+
+    /// Joint part `c_q` of the velocity bias.
+    #[inline]
+    pub fn c_q(&self) -> &DVector<f64> {
+        &self.c_q
+    }
+
+    /// `b_q = Γ_q ξ = c_q − A_lᵀ c_b` (eq. 7).
+    #[inline]
+    pub fn b_q(&self) -> &DVector<f64> {
+        &self.b_q
+    }
+
+    /// `J_bᵀ F_e`: the external wrench carried to `{B}` (set by the model accelerations).
+    #[inline]
+    pub fn jt_fe_b(&self) -> Force {
+        self.jt_fe_b
+    }
+
+    /// `J_gᵀ F_e`: the external wrench on the shape coordinates (eq. 7).
+    #[inline]
+    pub fn jgt_fe(&self) -> &DVector<f64> {
+        &self.jgt_fe
+    }
+
+    /// The orbital robot's joint acceleration `q̈*`.
+    #[inline]
+    pub fn qdd(&self) -> &DVector<f64> {
+        &self.qdd
+    }
+
+    /// The orbital robot's base acceleration `V̇_b*`.
+    #[inline]
+    pub fn vdot_b(&self) -> Motion {
+        self.vdot_b
     }
 
     /// `M_b⁻¹ x` for a 6-vector.

@@ -60,12 +60,12 @@ impl EeKinematics {
         let c = self.robot.configure(q)?.with_jacobians();
         let lp = c.lp();
         self.ee_in_base = c.ee_pose();
-        self.m_b = lp.m_b;
-        self.j_b = lp.j_b;
-        self.j.copy_from(&lp.j);
-        self.j_g.copy_from(&lp.j_g);
-        self.lambda_q.copy_from(&lp.lambda_q);
-        self.lam.copy_from(&lp.lambda_q);
+        self.m_b = lp.m_b();
+        self.j_b = lp.j_b();
+        self.j.copy_from(lp.j());
+        self.j_g.copy_from(lp.j_g());
+        self.lambda_q.copy_from(lp.lambda_q());
+        self.lam.copy_from(lp.lambda_q());
         cholesky_in_place(&mut self.lam, "reduced inertia")
     }
 

@@ -111,7 +111,7 @@ pub fn reduced_inertia_diagonal(
 ) -> orbhls_core::Result<Vec<f64>> {
     let mut robot = OrbitalRobot::new(orbital, ee)?;
     let c = robot.configure(q)?;
-    let lambda_q = &c.lp().lambda_q;
+    let lambda_q = &c.lp().lambda_q();
     Ok((0..lambda_q.nrows()).map(|i| lambda_q[(i, i)]).collect())
 }
 

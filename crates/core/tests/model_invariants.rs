@@ -252,3 +252,24 @@ fn each_algorithm_writes_its_own_output() {
         assert_close("tau = M a + nle + g", &sum, d.tau.as_slice(), 1e-10);
     }
 }
+
+#[test]
+fn decoupled_quantities_of_another_model_are_refused() {
+    let orbital = orbital_lwr4();
+    let other = orbital_lwr4();
+    let mut data = Data::new(&orbital);
+    let mut lp_other = LpData::new(&other).unwrap();
+    let tool = orbital.frame_id("tool").unwrap();
+    let q = [0.1; 7];
+    assert_eq!(
+        decouple(&orbital, &mut data, &mut lp_other, &q, None, tool),
+        Err(Error::DataMismatch)
+    );
+    assert_eq!(
+        orbhls_core::lp::reduced_inertia(&orbital, &data, &mut lp_other),
+        Err(Error::DataMismatch)
+    );
+    let mut lp = LpData::new(&orbital).unwrap();
+    assert_eq!(lp.model_id(), orbital.id());
+    decouple(&orbital, &mut data, &mut lp, &q, None, tool).unwrap();
+}

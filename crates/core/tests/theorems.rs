@@ -218,8 +218,17 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
                 let f_e = push(t);
                 shape_bias(&orbital, od, lp, qd);
                 model_accelerations(lp, &tau_hat, &f_b, &f_e);
-                theorem1_fixed(&ogfm, fd, q, qd, lp.qdd().as_slice(), &f_e, tool_f, &mut tau1)
-                    .unwrap();
+                theorem1_fixed(
+                    &ogfm,
+                    fd,
+                    q,
+                    qd,
+                    lp.qdd().as_slice(),
+                    &f_e,
+                    tool_f,
+                    &mut tau1,
+                )
+                .unwrap();
                 // The facility plant feels gravity and the push.
                 let gen = generalized_force(&ogfm, fd, q, &Force::zero(), &tau1, &f_e, tool_f);
                 aba(&ogfm, fd, &Se3::identity(), q, qd, &gen).unwrap();

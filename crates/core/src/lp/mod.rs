@@ -40,7 +40,7 @@ use crate::algorithms::momentum::locked_inertia_derivative_after_composites;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::lp::locked_inertia_solve::LockedInertiaSolve;
-use crate::model::{FrameId, Model};
+use crate::model::{FrameId, Model, ModelId};
 use crate::spatial::{Force, Mat6, Motion};
 use crate::validate::check_len;
 
@@ -91,6 +91,8 @@ pub struct LpData {
     pub(crate) vdot_b: Motion,
     /// Scratch of length `nv`.
     pub(crate) v_full: DVector<f64>,
+    /// The model these quantities belong to.
+    model_id: ModelId,
 }
 
 impl LpData {
@@ -123,7 +125,26 @@ impl LpData {
             qdd: DVector::zeros(n),
             vdot_b: Motion::zero(),
             v_full: DVector::zeros(n + 6),
+            model_id: model.id(),
         })
+    }
+
+    /// The model these quantities were allocated for.
+    #[inline]
+    pub fn model_id(&self) -> ModelId {
+        self.model_id
+    }
+
+    /// [`Error::DataMismatch`] unless both `data` and these quantities were allocated for
+    /// `model`.
+    #[inline]
+    pub fn check(&self, model: &Model, data: &Data) -> Result<()> {
+        model.check(data)?;
+        if self.model_id == model.id() {
+            Ok(())
+        } else {
+            Err(Error::DataMismatch)
+        }
     }
 
     /// Locked inertia `M_b` (6x6, at `{B}`).
@@ -258,7 +279,7 @@ pub fn decouple(
     qd: Option<&[f64]>,
     frame: FrameId,
 ) -> Result<()> {
-    model.check(data)?;
+    lp.check(model, data)?;
     model.frame(frame)?;
     decouple_dynamics(model, data, lp, q, qd)?;
     jacobian_from_poses(model, data, frame);

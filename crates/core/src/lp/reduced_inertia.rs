@@ -9,6 +9,7 @@ use crate::model::Model;
 /// Fills `lp.lambda_q` (and its Cholesky factor) from `M_q` in `data.m` (rows and columns
 /// 6.., as left by the decoupling) and `lp.m_bq`, `lp.a_l`.
 pub fn reduced_inertia(model: &Model, data: &Data, lp: &mut LpData) -> Result<()> {
+    lp.check(model, data)?;
     let n = model.nq();
     let nv = n + 6;
     let m = data.m.as_slice();

@@ -10,6 +10,7 @@ use crate::spatial::Force;
 /// Fills `lp.c_b`, `lp.c_q`, `lp.b_q` at `V = [lp.v_b; qd]`, after `decouple` (which left
 /// the poses in `data`).
 pub fn shape_bias(model: &Model, data: &mut Data, lp: &mut LpData, qd: &[f64]) {
+    debug_assert!(lp.check(model, data).is_ok(), "data or lp of another model");
     let n = model.nq();
     lp.v_b.write_to(&mut lp.v_full.as_mut_slice()[..6]);
     lp.v_full.as_mut_slice()[6..].copy_from_slice(qd);

@@ -5,7 +5,7 @@
 //! equations for hardware-in-the-loop simulation of an orbital robot with external forces").
 //!
 //! Conventions: twists `[v; ω]` linear first, wrenches `[f; n]` force first, body frames; for a
-//! floating base `v = [V_b; q̇]` and generalized forces `[F_b; τ]` (NOTES.md).
+//! floating base `v = [V_b; q̇]` and generalized forces `[F_b; τ]` (`docs/method.md` § Conventions).
 //!
 //! Style: an immutable [`Model`], a preallocated [`Data`], and algorithms as free functions
 //! that write into `data` and never allocate.

@@ -350,7 +350,7 @@ CLAIMS: tuple[Claim, ...] = (
         "g_b and μ identical for any vehicle",
         _t2_measured,
         _t2,
-        "μ is matched, but g_b only when Ā_l = Â_l (NOTES.md); the general inverse-dynamics map closes the gap up to a first-order discretization error",
+        "μ is matched, but g_b only when Ā_l = Â_l (docs/method.md, § Why the pose matches only for equal connections); the general inverse-dynamics map closes the gap up to a first-order discretization error",
     ),
     Claim(
         "m2_limit",

@@ -2,7 +2,7 @@
 //!
 //! Column of joint `k` supporting the frame `f`: `J_k = Ad_{g_f⁻¹ g_k} S_k`. For a floating
 //! base the first six columns are `J_b = Ad_{g_f⁻¹}` (pose of `f` in `{B}`), so that
-//! `V_f = J_b V_b + J q̇` (NOTES.md). Their derivative is `J̇_k = ad_{(Ad_{g_f⁻¹ g_k} V_k − V_f)} J_k`.
+//! `V_f = J_b V_b + J q̇` (`docs/method.md` § Conventions). Their derivative is `J̇_k = ad_{(Ad_{g_f⁻¹ g_k} V_k − V_f)} J_k`.
 
 use crate::algorithms::kinematics::{poses, velocities};
 use crate::algorithms::{check_q, check_v};

@@ -1,6 +1,6 @@
 //! Total spatial momentum at the root, the locked inertia `M_b` and its derivative `Ṁ_b`.
 //!
-//! `p = M_b V_b + M_bq q̇ = Σ_i Ad_{g_i}^{-T} I_i V_i` (NOTES.md, first six rows of `M̂ V`).
+//! `p = M_b V_b + M_bq q̇ = Σ_i Ad_{g_i}^{-T} I_i V_i` (`docs/method.md` § Locked velocity and block-diagonal inertia (4); the first six rows of `M̂ V`).
 //! `M_b = Σ_i Ad_{g_i}^{-T} I_i Ad_{g_i}⁻¹` (composite inertia of the whole robot at `{B}`),
 //! and `Ṁ_b = −Σ_k q̇_k (ad_{s_k}ᵀ I^C_k + I^C_k ad_{s_k})` with `s_k` the joint axis and
 //! `I^C_k` the composite inertia of the subtree of `k`, both in `{B}`.

@@ -7,7 +7,7 @@
 //! body: their inertia is added to it and their frame is kept as a named [`Frame`].
 //!
 //! Generalized velocities: `v = q̇` for a fixed base, `v = [V_b; q̇]` for a floating base, with
-//! `V_b` the base body twist, linear first, in `{B}` (NOTES.md).
+//! `V_b` the base body twist, linear first, in `{B}` (`docs/method.md` § Conventions).
 //!
 //! A model is read through accessors and changed only through a [`ModelEditor`], whose
 //! `build` checks the whole tree again, re-derives the sparse joint forms the recursive passes

@@ -1,6 +1,6 @@
 //! Spatial algebra on SE(3): poses, twists, wrenches and spatial inertias.
 //!
-//! Conventions (NOTES.md): a twist is `V = [v; ω]` (linear first), a wrench `F = [f; n]`
+//! Conventions (`docs/method.md` § Conventions): a twist is `V = [v; ω]` (linear first), a wrench `F = [f; n]`
 //! (force first). For a pose `g = (R, p)` mapping child coordinates to parent coordinates,
 //! `Ad_g = [[R, p̂R], [0, R]]` and `ad_V = [[ω̂, v̂], [0, ω̂]]` (paper, eq. 17 with the
 //! linear-first ordering). Wrenches map from child to parent with `Ad_g^{-T}`.

@@ -10,6 +10,8 @@
 //!   the orbital robot's model accelerations `(V̇_b*, q̈*)`; keeps `g_b`, `V_b` and `q` for any
 //!   vehicle.
 
+use nalgebra::DVector;
+
 use crate::error::{Error, Result};
 use crate::hls::facility::VehicleFacility;
 use crate::hls::{
@@ -47,9 +49,7 @@ impl M2 {
             orb = orb.with_locked_inertia_derivative();
         }
         Ok(Self {
-            paper: PaperMap {
-                vm_lp: LpData::new(vm)?,
-            },
+            paper: PaperMap::new(vm)?,
             validator: config.validator(vm, true),
             map: config.vehicle_map,
             cmd: FacilityCommand::new(orb.nq()),
@@ -63,7 +63,7 @@ impl M2 {
 fn set_orbital_base<'a>(
     orb: Configured<'a>,
     facility: &mut VehicleFacility,
-    vm_lp: &mut LpData,
+    paper: &mut PaperMap,
     map: VehicleMap,
     m: &Measurement,
     v: &VehicleMeasurement,
@@ -71,9 +71,8 @@ fn set_orbital_base<'a>(
     match map {
         VehicleMap::General => orb.with_base_twist(&v.pose, &v.twist, m.qd),
         VehicleMap::Paper => {
-            let f = facility;
-            decouple(&f.model, &mut f.data, vm_lp, m.q, Some(m.qd), f.ee)?;
-            let mu_bar = v.twist + connection_times(vm_lp, m.qd);
+            paper.decouple(facility, m.q, m.qd)?;
+            let mu_bar = v.twist + connection_times(&paper.vm_lp, m.qd);
             orb.with_locked_velocity(&v.pose, &mu_bar, m.qd)
         }
     }
@@ -83,9 +82,36 @@ fn set_orbital_base<'a>(
 #[derive(Clone, Debug)]
 struct PaperMap {
     vm_lp: LpData,
+    /// The joints `(q, q̇)` the configuration terms and `Ṁ̄_b` in `vm_lp` hold, if current.
+    at_q: DVector<f64>,
+    at_qd: DVector<f64>,
+    current: bool,
 }
 
 impl PaperMap {
+    fn new(vm: &Model) -> Result<Self> {
+        Ok(Self {
+            vm_lp: LpData::new(vm)?,
+            at_q: DVector::zeros(vm.nq()),
+            at_qd: DVector::zeros(vm.nq()),
+            current: false,
+        })
+    }
+
+    /// The vehicle-manipulator's `M̄_b`, `Ā_l`, `Λ̄_q`, `J̄`, `Ṁ̄_b` at `(q, q̇)`, unless they
+    /// are already those of `(q, q̇)`.
+    fn decouple(&mut self, f: &mut VehicleFacility, q: &[f64], qd: &[f64]) -> Result<()> {
+        if self.current && self.at_q.as_slice() == q && self.at_qd.as_slice() == qd {
+            return Ok(());
+        }
+        self.current = false;
+        decouple(&f.model, &mut f.data, &mut self.vm_lp, q, Some(qd), f.ee)?;
+        self.at_q.copy_from_slice(q);
+        self.at_qd.copy_from_slice(qd);
+        self.current = true;
+        Ok(())
+    }
+
     /// Theorem 2 (eq. 14) for the vehicle wrench and Theorem 1 (eq. 11, i = 2) for the arm,
     /// into `cmd`, after `set_orbital_base` decoupled the vehicle-manipulator at `m`.
     fn command(
@@ -139,14 +165,7 @@ impl Hls for M2 {
         let m = m.get();
         let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
         let orb = self.orb.configure(m.q)?;
-        set_orbital_base(
-            orb,
-            &mut self.facility,
-            &mut self.paper.vm_lp,
-            self.map,
-            m,
-            &v,
-        )?;
+        set_orbital_base(orb, &mut self.facility, &mut self.paper, self.map, m, &v)?;
         Ok(self.orb.state())
     }
 
@@ -154,8 +173,8 @@ impl Hls for M2 {
         let (m, c) = (p.measurement().get(), p.command());
         let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
         let orb = self.orb.configure(m.q)?;
-        let vm_lp = &mut self.paper.vm_lp;
-        let orb = set_orbital_base(orb, &mut self.facility, vm_lp, self.map, m, &v)?
+        let paper = &mut self.paper;
+        let orb = set_orbital_base(orb, &mut self.facility, paper, self.map, m, &v)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
         let lp = orb.lp();
         match self.map {

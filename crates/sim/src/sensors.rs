@@ -4,7 +4,7 @@
 //! twist from differencing with a first-order low-pass (10 Hz in the paper), and delay lines
 //! for measurements and commands.
 
-use orbhls_core::hls::VehicleMeasurement;
+use orbhls_core::hls::{LowPass, VehicleMeasurement};
 use orbhls_core::spatial::{log_se3, Vec3};
 use orbhls_core::Force;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -139,11 +139,6 @@ impl<T: Clone + CopyInto> Delay<T> {
     }
 }
 
-/// First-order low-pass gain `α = dt / (dt + 1/(2π f_c))` (as the core's P1 filter).
-pub fn low_pass_gain(cutoff_hz: f64, dt: f64) -> f64 {
-    dt / (dt + 1.0 / (2.0 * std::f64::consts::PI * cutoff_hz))
-}
-
 /// The sensor chain with its filters and its generator.
 #[derive(Clone, Debug)]
 pub struct Sensors {
@@ -198,7 +193,7 @@ impl Sensors {
 
     /// The readings of one period from the true joints, base and external wrench.
     pub fn sample(&mut self, q: &[f64], base: Option<BaseState>, w: &Force) -> &Reading {
-        let a = low_pass_gain(self.p.velocity_cutoff_hz, self.dt);
+        let a = LowPass::gain(self.p.velocity_cutoff_hz, self.dt);
         for i in 0..q.len() {
             let qm = self.encoder(q[i]);
             let raw = (qm - self.q_prev[i]) / self.dt;
@@ -258,7 +253,7 @@ impl Sensors {
 
     /// The vehicle's pose (exact) and its differenced, low-pass filtered twist.
     fn vehicle(&mut self, b: &BaseState) {
-        let a = low_pass_gain(self.p.vehicle_twist_cutoff_hz, self.dt);
+        let a = LowPass::gain(self.p.vehicle_twist_cutoff_hz, self.dt);
         let prev = self.vehicle_prev.unwrap_or(b.pose);
         let raw = log_se3(&prev.inv_compose(&b.pose)) * (1.0 / self.dt);
         if let Some(v) = self.out.vehicle.as_mut() {

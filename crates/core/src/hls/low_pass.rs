@@ -24,7 +24,7 @@ impl LowPass {
         }
     }
 
-    /// The gain `α` of one period `dt`.
+    /// The gain `α = dt / (dt + 1/(2π f_c))` of one period `dt` (also the simulated sensors' filters).
     #[inline]
     pub fn gain(cutoff_hz: f64, dt: f64) -> f64 {
         dt / (dt + 1.0 / (2.0 * std::f64::consts::PI * cutoff_hz))

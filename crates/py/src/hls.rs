@@ -3,8 +3,8 @@
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use orbhls_core::hls::{
-    Baseline, BaselineKind, FacilityCommand, Hls, HlsConfig, Measurement, Method, ObswCommand,
-    OrbitalState, VehicleMap, VehicleMeasurement, M1, M2, M3,
+    Baseline, BaselineKind, Compensation, FacilityCommand, Hls, HlsConfig, Measurement, Method,
+    ObswCommand, OrbitalState, VehicleMap, VehicleMeasurement, M1, M2, M3,
 };
 use orbhls_core::spatial::{Force, Motion, Se3};
 use pyo3::exceptions::PyValueError;
@@ -304,6 +304,25 @@ impl PyHls {
         self.vehicle
     }
 
+    /// The passivity observer of the last step (M1, M3; ``None`` for the others): a dict of
+    /// ``observed`` (J, the energy the loop has dissipated since the reset; negative when it
+    /// created energy), ``kinetic_energy`` (J), ``port_work`` (J), ``damping`` (1/s, this
+    /// period's), ``dissipation`` (J, this period's) and ``dissipated`` (J, in all).
+    #[getter]
+    fn passivity<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(p) = self.lock().passivity().copied() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("observed", p.observed)?;
+        d.set_item("kinetic_energy", p.kinetic_energy)?;
+        d.set_item("port_work", p.port_work)?;
+        d.set_item("damping", p.damping)?;
+        d.set_item("dissipation", p.dissipation)?;
+        d.set_item("dissipated", p.dissipated)?;
+        Ok(Some(d))
+    }
+
     /// Spacecraft pose ``g_b`` (4x4, inertial frame) of the latest observation.
     #[getter]
     fn base_pose<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
@@ -356,6 +375,48 @@ fn config(limit_tolerance: Option<&Bound<'_, PyAny>>) -> PyResult<HlsConfig> {
     })
 }
 
+/// The delay-compensation keywords of M1 and M3 on top of `cfg`.
+fn with_compensation(
+    cfg: HlsConfig,
+    compensation: Option<&Bound<'_, PyAny>>,
+    loop_delay: Option<&Bound<'_, PyAny>>,
+    max_damping: Option<&Bound<'_, PyAny>>,
+    vehicle_delay: Option<&Bound<'_, PyAny>>,
+) -> PyResult<HlsConfig> {
+    let compensation = match compensation {
+        Some(c) if !c.is_none() => {
+            let name = str_arg(c, "compensation")?;
+            Compensation::parse(&name).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "compensation: expected 'none', 'prediction', 'passivity' or 'both', got {name:?}"
+                ))
+            })?
+        }
+        _ => cfg.compensation,
+    };
+    let loop_delay = match loop_delay {
+        Some(d) if !d.is_none() => {
+            let bad = || {
+                PyValueError::new_err(format!(
+                    "loop_delay: expected an integer >= 0 (control periods), got {d}"
+                ))
+            };
+            let n: i64 = d.extract().map_err(|_| bad())?;
+            usize::try_from(n).map_err(|_| bad())?
+        }
+        _ => cfg.loop_delay,
+    };
+    let cfg = HlsConfig {
+        compensation,
+        loop_delay,
+        max_damping: f64_or(max_damping, "max_damping", cfg.max_damping)?,
+        vehicle_delay: f64_or(vehicle_delay, "vehicle_delay", cfg.vehicle_delay)?,
+        ..cfg
+    };
+    cfg.check().map_err(core_err)?;
+    Ok(cfg)
+}
+
 fn init<S: pyo3::PyClass<BaseType = PyHls>>(
     hls: orbhls_core::Result<impl Hls + Send + 'static>,
     sub: S,
@@ -370,7 +431,10 @@ fn init<S: pyo3::PyClass<BaseType = PyHls>>(
 ///
 /// Args: ``orbital`` (floating-base Model), ``ogfm`` (fixed-base Model with the same joints),
 /// ``ee_frame`` (the F/T sensor frame, in both models), keyword ``limit_tolerance`` (rad or m
-/// a measured ``q`` may lie outside its limits).
+/// a measured ``q`` may lie outside its limits), and the delay compensation: ``compensation``
+/// (``"none"``, ``"prediction"``, ``"passivity"`` or ``"both"``), ``loop_delay`` (the known
+/// loop delay in control periods, measurement and command delays together, default 1) and
+/// ``max_damping`` (the passivity controller's largest joint damping, 1/s, default 200).
 #[pyclass(name = "M1", module = "orbhls", extends = PyHls, frozen)]
 pub struct PyM1;
 
@@ -378,17 +442,28 @@ pub struct PyM1;
 impl PyM1 {
     #[new]
     #[pyo3(
-        signature = (orbital, ogfm, ee_frame, *, limit_tolerance = None),
-        text_signature = "(orbital, ogfm, ee_frame, *, limit_tolerance=0.02)"
+        signature = (orbital, ogfm, ee_frame, *, limit_tolerance = None, compensation = None,
+                     loop_delay = None, max_damping = None),
+        text_signature = "(orbital, ogfm, ee_frame, *, limit_tolerance=0.02, compensation='none', loop_delay=1, max_damping=200.0)"
     )]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         orbital: &Bound<'_, PyAny>,
         ogfm: &Bound<'_, PyAny>,
         ee_frame: &Bound<'_, PyAny>,
         limit_tolerance: Option<&Bound<'_, PyAny>>,
+        compensation: Option<&Bound<'_, PyAny>>,
+        loop_delay: Option<&Bound<'_, PyAny>>,
+        max_damping: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let cfg = config(limit_tolerance)?;
+        let cfg = with_compensation(
+            config(limit_tolerance)?,
+            compensation,
+            loop_delay,
+            max_damping,
+            None,
+        )?;
         let (o, f) = (
             &model_arg(orbital, "orbital")?.model,
             &model_arg(ogfm, "ogfm")?.model,
@@ -459,7 +534,9 @@ impl PyM2 {
 /// body twist ``[v; w]`` (6,).
 ///
 /// Args: ``orbital`` (floating-base Model), ``vm`` (floating-base vehicle-manipulator Model),
-/// ``ee_frame``, keyword ``limit_tolerance``.
+/// ``ee_frame``, keyword ``limit_tolerance``, and the delay compensation as for M1, with
+/// ``vehicle_delay`` (s, default 0): the vehicle's known set-point delay, by which the
+/// set-points are sent ahead under prediction.
 #[pyclass(name = "M3", module = "orbhls", extends = PyHls, frozen)]
 pub struct PyM3;
 
@@ -467,17 +544,29 @@ pub struct PyM3;
 impl PyM3 {
     #[new]
     #[pyo3(
-        signature = (orbital, vm, ee_frame, *, limit_tolerance = None),
-        text_signature = "(orbital, vm, ee_frame, *, limit_tolerance=0.02)"
+        signature = (orbital, vm, ee_frame, *, limit_tolerance = None, compensation = None,
+                     loop_delay = None, max_damping = None, vehicle_delay = None),
+        text_signature = "(orbital, vm, ee_frame, *, limit_tolerance=0.02, compensation='none', loop_delay=1, max_damping=200.0, vehicle_delay=0.0)"
     )]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         orbital: &Bound<'_, PyAny>,
         vm: &Bound<'_, PyAny>,
         ee_frame: &Bound<'_, PyAny>,
         limit_tolerance: Option<&Bound<'_, PyAny>>,
+        compensation: Option<&Bound<'_, PyAny>>,
+        loop_delay: Option<&Bound<'_, PyAny>>,
+        max_damping: Option<&Bound<'_, PyAny>>,
+        vehicle_delay: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let cfg = config(limit_tolerance)?;
+        let cfg = with_compensation(
+            config(limit_tolerance)?,
+            compensation,
+            loop_delay,
+            max_damping,
+            vehicle_delay,
+        )?;
         let (o, f) = (
             &model_arg(orbital, "orbital")?.model,
             &model_arg(vm, "vm")?.model,
@@ -498,17 +587,28 @@ pub struct PyP0;
 impl PyP0 {
     #[new]
     #[pyo3(
-        signature = (orbital, ogfm, ee_frame, *, limit_tolerance = None),
-        text_signature = "(orbital, ogfm, ee_frame, *, limit_tolerance=0.02)"
+        signature = (orbital, ogfm, ee_frame, *, limit_tolerance = None, compensation = None,
+                     loop_delay = None, max_damping = None),
+        text_signature = "(orbital, ogfm, ee_frame, *, limit_tolerance=0.02, compensation='none', loop_delay=1, max_damping=200.0)"
     )]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         orbital: &Bound<'_, PyAny>,
         ogfm: &Bound<'_, PyAny>,
         ee_frame: &Bound<'_, PyAny>,
         limit_tolerance: Option<&Bound<'_, PyAny>>,
+        compensation: Option<&Bound<'_, PyAny>>,
+        loop_delay: Option<&Bound<'_, PyAny>>,
+        max_damping: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let cfg = config(limit_tolerance)?;
+        let cfg = with_compensation(
+            config(limit_tolerance)?,
+            compensation,
+            loop_delay,
+            max_damping,
+            None,
+        )?;
         let (o, f) = (
             &model_arg(orbital, "orbital")?.model,
             &model_arg(ogfm, "ogfm")?.model,

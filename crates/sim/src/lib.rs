@@ -12,7 +12,7 @@
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
-//!   [`log`]: MCAP logs.
+//!   [`energy`]: the passivity observer over a run; [`log`]: MCAP logs.
 //!
 //! Conventions are the core's: twists `[v; ω]` linear first, wrenches `[f; n]` force first,
 //! body frames. The lab frame of a vehicle facility is the inertial frame of the orbital robot;
@@ -23,6 +23,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod contact;
+pub mod energy;
 pub mod error;
 pub mod integrator;
 pub mod log;

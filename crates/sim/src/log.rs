@@ -9,6 +9,10 @@
 //! (`foxglove.FrameTransforms`: the HLS's spacecraft and arm under `hls/`, the reference under
 //! `reference/`, the facility under `facility/`, all from the frame `world`).
 //!
+//! The modalities with a passivity observer (M1, M3) add `/hls/passivity` (schema
+//! `orbhls.Passivity`: the observed energy, the kinetic energy, the port work and the
+//! controller's damping and dissipation of every period).
+//!
 //! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
 //! `orbhls.SafetyFault`: `t`, `quantity`, `index`, `value`, `limit`, `message`) with one
 //! message per fault, stamped with the period in which it was detected.
@@ -43,6 +47,9 @@ pub const TOPICS: [&str; 8] = [
     "/tf",
 ];
 
+/// The channel of the passivity observer (M1, M3).
+pub const PASSIVITY_TOPIC: &str = "/hls/passivity";
+
 /// The channel of the safety supervisor's faults (created at the first fault).
 pub const FAULT_TOPIC: &str = "/safety/fault";
 
@@ -55,6 +62,7 @@ pub struct McapLog {
     buf: Vec<u8>,
     tf: TransformTree,
     fault_channel: Option<u16>,
+    passivity_channel: Option<u16>,
 }
 
 fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
@@ -102,14 +110,19 @@ impl McapLog {
             buf: Vec::with_capacity(16 * 1024),
             tf,
             fault_channel: None,
+            passivity_channel: None,
         })
     }
 
     fn write<T: Serialize>(&mut self, channel: usize, t_ns: u64, msg: &T) -> Result<()> {
+        self.write_on(self.channels[channel], t_ns, msg)
+    }
+
+    fn write_on<T: Serialize>(&mut self, channel_id: u16, t_ns: u64, msg: &T) -> Result<()> {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, msg).map_err(|e| output_error(&self.path, e))?;
         let header = MessageHeader {
-            channel_id: self.channels[channel],
+            channel_id,
             sequence: self.sequence,
             log_time: t_ns,
             publish_time: t_ns,
@@ -129,6 +142,10 @@ impl McapLog {
         self.write(4, t_ns, &messages::measurement(r.t, r.measurement))?;
         self.write(5, t_ns, &messages::contact(r))?;
         self.write(6, t_ns, &messages::plant(r))?;
+        if let Some(p) = &r.passivity {
+            let c = self.passivity_channel()?;
+            self.write_on(c, t_ns, &messages::passivity(r.t, p))?;
+        }
         self.tf.update(r)?;
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, &self.tf.message(t_ns))
@@ -144,6 +161,25 @@ impl McapLog {
             .map_err(|e| output_error(&self.path, e))?;
         self.sequence = self.sequence.wrapping_add(1);
         Ok(())
+    }
+
+    /// The passivity channel, added at its first message.
+    fn passivity_channel(&mut self) -> Result<u16> {
+        if let Some(c) = self.passivity_channel {
+            return Ok(c);
+        }
+        let (name, schema) = schemas::for_topic(PASSIVITY_TOPIC);
+        let data = serde_json::to_vec(&schema).map_err(|e| output_error(&self.path, e))?;
+        let sid = self
+            .writer
+            .add_schema(name, "jsonschema", &data)
+            .map_err(|e| output_error(&self.path, e))?;
+        let c = self
+            .writer
+            .add_channel(sid, PASSIVITY_TOPIC, "json", &BTreeMap::new())
+            .map_err(|e| output_error(&self.path, e))?;
+        self.passivity_channel = Some(c);
+        Ok(c)
     }
 
     /// Writes a fault of the safety supervisor on [`FAULT_TOPIC`], and flushes the file so

@@ -135,6 +135,9 @@ pub struct Summary {
     /// when there is one, so that the summary of a nominal run keeps its keys.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultRecord>,
+    /// M1, M3: the HLS's passivity observer over the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub passivity: Option<crate::energy::PassivitySummary>,
 }
 
 impl Summary {
@@ -339,6 +342,7 @@ impl Metrics {
             limits,
             wall_time_s,
             faults: Vec::new(),
+            passivity: None,
         }
     }
 }

@@ -24,6 +24,7 @@ use orbhls_core::safety::Supervisor;
 use orbhls_core::{Force, OrbitalRobot};
 
 use crate::contact::Environment;
+use crate::energy::PassivityTrack;
 use crate::error::{Result, SimError};
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
@@ -88,6 +89,7 @@ pub struct Runner {
     tau_buf: Vec<f64>,
     last_stamp: f64,
     faults: Vec<FaultRecord>,
+    passivity: PassivityTrack,
     deterministic: bool,
 }
 
@@ -178,6 +180,7 @@ impl Runner {
             tau_buf: vec![0.0; q0.len()],
             last_stamp: f64::NEG_INFINITY,
             faults: Vec::new(),
+            passivity: PassivityTrack::default(),
             deterministic: opts.deterministic,
         })
     }
@@ -284,7 +287,11 @@ impl Runner {
             plant_qd: self.plant.qd(),
             plant_base: self.plant.base(),
             facility_momentum,
+            passivity: self.hls.passivity().copied(),
         };
+        if let Some(p) = &record.passivity {
+            self.passivity.update(p);
+        }
         observer(&record);
         if let Some(log) = self.log.as_mut() {
             log.write_step(&record)?;
@@ -357,6 +364,7 @@ impl Runner {
             wall,
         );
         summary.faults = std::mem::take(&mut self.faults);
+        summary.passivity = self.passivity.summary();
         if self.deterministic {
             summary.clear_wall_clock();
         }

@@ -135,7 +135,12 @@ impl Baseline {
         cmd: &mut FacilityCommand,
     ) -> Result<()> {
         match facility {
-            Facility::Fixed(f) => f.torques(orb, m, cmd.tau.as_mut_slice()),
+            Facility::Fixed(f) => f.torques(
+                orb.data(),
+                m,
+                orb.lp().qdd().as_slice(),
+                cmd.tau.as_mut_slice(),
+            ),
             Facility::Vehicle(f) => {
                 let v = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
                 let qdd = orb.lp().qdd.as_slice();

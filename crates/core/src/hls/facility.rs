@@ -10,7 +10,6 @@ use crate::error::{Error, Result};
 use crate::hls::{stack, Measurement, VehicleMeasurement};
 use crate::maps::{general_vehicle_map, theorem1_fixed_after_poses};
 use crate::model::{FrameId, Model};
-use crate::orbital::Accelerated;
 use crate::spatial::{Force, Motion};
 
 /// A fixed-base facility arm with its workspace.
@@ -36,14 +35,14 @@ impl FixedFacility {
         })
     }
 
-    /// Theorem 1 (eq. 13) at the measurement, after the orbital robot's accelerations.
-    pub fn torques(&mut self, orb: &Accelerated, m: &Measurement, tau: &mut [f64]) {
+    /// Theorem 1 (eq. 13) at the measurement for the joint accelerations `qdd`, with the
+    /// orbital robot's workspace `orb` at the same joints (its poses).
+    pub fn torques(&mut self, orb: &Data, m: &Measurement, qdd: &[f64], tau: &mut [f64]) {
         if self.shared_kinematics {
-            self.data.li_m_i.copy_from_slice(&orb.data().li_m_i);
+            self.data.li_m_i.copy_from_slice(&orb.li_m_i);
         } else {
             local_poses(&self.model, &mut self.data, m.q);
         }
-        let qdd = orb.lp().qdd.as_slice();
         theorem1_fixed_after_poses(&self.model, &mut self.data, m.qd, qdd, &m.f_e, self.ee, tau);
     }
 }

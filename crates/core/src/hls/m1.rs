@@ -5,11 +5,12 @@
 //! arm follows the orbital robot through Theorem 1, eq. (13).
 
 use crate::error::Result;
+use crate::hls::compensation::Compensator;
 use crate::hls::facility::FixedFacility;
 use crate::hls::spacecraft::MomentumSpacecraft;
 use crate::hls::{
     orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
-    HlsConfig, Method, OrbitalState, Validator,
+    HlsConfig, Method, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
@@ -21,6 +22,7 @@ pub struct M1 {
     sim: MomentumSpacecraft,
     facility: FixedFacility,
     validator: Validator,
+    comp: Compensator,
     cmd: FacilityCommand,
 }
 
@@ -34,6 +36,7 @@ impl M1 {
         Ok(Self {
             validator: config.validator(ogfm, false),
             facility,
+            comp: Compensator::new(orb.nq(), &config),
             cmd: FacilityCommand::new(orb.nq()),
             sim: MomentumSpacecraft::new(orb),
         })
@@ -58,25 +61,37 @@ impl Hls for M1 {
         self.sim.orb.state()
     }
 
+    fn passivity(&self) -> Option<&PassivityState> {
+        Some(self.comp.passivity.state())
+    }
+
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
-        self.sim.reset(&r)
+        self.sim.reset(&r)?;
+        self.comp.reset();
+        Ok(())
     }
 
     fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
-        self.sim.at(m.get())?;
+        let m = self.comp.predictor.measurement(m.get());
+        self.sim.at(&m)?;
         Ok(self.sim.orb.state())
     }
 
     fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
-        let (m, c) = (p.measurement().get(), p.command());
+        let (c, dt) = (p.command(), p.dt());
+        let m = self.comp.predictor.measurement(p.measurement().get());
         let orb = self
             .sim
-            .at(m)?
+            .at(&m)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
-        self.facility.torques(&orb, m, self.cmd.tau.as_mut_slice());
+        let qdd = self.comp.passivity.update(&orb, m.q, m.qd, dt);
+        let tau = self.cmd.tau.as_mut_slice();
+        self.facility.torques(orb.data(), &m, qdd, tau);
         check_facility_command(&self.cmd)?;
         let (v_b, w_b) = (orb.lp().v_b, orb.base_wrench(&c.f_b_hat));
-        integrate_momentum_map(&mut self.sim.state, &v_b, &w_b, p.dt());
+        integrate_momentum_map(&mut self.sim.state, &v_b, &w_b, dt);
+        self.comp.passivity.commit(m.q, c, dt);
+        self.comp.predictor.record(self.comp.passivity.qdd(), dt);
         Ok(&self.cmd)
     }
 }

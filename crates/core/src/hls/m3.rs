@@ -9,15 +9,16 @@
 //! `τ_2 = −τ_2d + τ̂` (`docs/method.md`, § Modalities and baselines).
 
 use crate::error::{Error, Result};
+use crate::hls::compensation::Compensator;
 use crate::hls::facility::VehicleFacility;
 use crate::hls::spacecraft::MomentumSpacecraft;
 use crate::hls::{
     orbital_robot, CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls,
-    HlsConfig, Method, OrbitalState, Validator,
+    HlsConfig, Method, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
-use crate::spatial::Force;
+use crate::spatial::{exp_se3, Force};
 use crate::validate::check_facility_command;
 
 /// The M3 modality.
@@ -26,6 +27,9 @@ pub struct M3 {
     sim: MomentumSpacecraft,
     facility: VehicleFacility,
     validator: Validator,
+    comp: Compensator,
+    /// The set-point lead (s): the vehicle's known set-point delay under prediction.
+    lead: f64,
     cmd: FacilityCommand,
 }
 
@@ -39,6 +43,12 @@ impl M3 {
         Ok(Self {
             validator: config.validator(vm, true),
             facility,
+            comp: Compensator::new(orb.nq(), &config),
+            lead: if config.compensation.predicts() {
+                config.vehicle_delay
+            } else {
+                0.0
+            },
             cmd: FacilityCommand::new(orb.nq()),
             sim: MomentumSpacecraft::new(orb),
         })
@@ -63,42 +73,61 @@ impl Hls for M3 {
         self.sim.orb.state()
     }
 
+    fn passivity(&self) -> Option<&PassivityState> {
+        Some(self.comp.passivity.state())
+    }
+
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
         self.sim.reset(&r)?;
+        self.comp.reset();
         self.cmd.vehicle_pose = *r.g_b;
         self.cmd.vehicle_twist = *r.v_b;
         Ok(())
     }
 
     fn observe_checked(&mut self, m: CheckedMeasurement<'_>) -> Result<&OrbitalState> {
-        self.sim.at(m.get())?;
+        let m = self.comp.predictor.measurement(m.get());
+        self.sim.at(&m)?;
         Ok(self.sim.orb.state())
     }
 
+    /// The arm torques at the orbital robot's accelerations; the spacecraft advanced by `dt`
+    /// gives the vehicle's set-points, sent ahead by the known set-point delay `d` under
+    /// prediction: `g_b exp(d V + ½ d² V̇_b)`, `V + d V̇_b`, with `V = V_b + dt V̇_b`.
     fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand> {
-        let (m, c, dt) = (p.measurement().get(), p.command(), p.dt());
+        let (c, dt) = (p.command(), p.dt());
+        let m = self.comp.predictor.measurement(p.measurement().get());
         let vehicle = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
         let orb = self
             .sim
-            .at(m)?
+            .at(&m)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
-        let lp = orb.lp();
+        self.comp.passivity.update(&orb, m.q, m.qd, dt);
+        let (qdd, vdot_b) = (self.comp.passivity.qdd(), self.comp.passivity.vdot_b());
         let mut unused = Force::zero();
         self.facility.inverse_dynamics(
-            m,
+            &m,
             &vehicle,
-            &lp.vdot_b,
-            lp.qdd.as_slice(),
+            &vdot_b,
+            qdd,
             &mut unused,
             self.cmd.tau.as_mut_slice(),
         )?;
-        let (v_b, vdot_b, w_b) = (lp.v_b, lp.vdot_b, orb.base_wrench(&c.f_b_hat));
+        let (v_b, w_b) = (orb.lp().v_b, orb.base_wrench(&c.f_b_hat));
         let mut next = self.sim.state;
         integrate_momentum_map(&mut next, &v_b, &w_b, dt);
-        self.cmd.vehicle_pose = next.g_b;
-        self.cmd.vehicle_twist = v_b + vdot_b * dt;
+        let (d, v_next) = (self.lead, v_b + vdot_b * dt);
+        self.cmd.vehicle_pose = if d > 0.0 {
+            next.g_b
+                .compose(&exp_se3(&(v_next * d + vdot_b * (0.5 * d * d))))
+        } else {
+            next.g_b
+        };
+        self.cmd.vehicle_twist = v_next + vdot_b * d;
         check_facility_command(&self.cmd)?;
         self.sim.state = next;
+        self.comp.passivity.commit(m.q, c, dt);
+        self.comp.predictor.record(self.comp.passivity.qdd(), dt);
         Ok(&self.cmd)
     }
 }

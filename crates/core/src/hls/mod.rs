@@ -20,6 +20,7 @@
 
 mod baselines;
 mod checked;
+mod compensation;
 mod facility;
 mod low_pass;
 mod m1;
@@ -29,6 +30,7 @@ mod spacecraft;
 
 pub use baselines::{Baseline, BaselineKind};
 pub use checked::{CheckedMeasurement, CheckedPeriod, CheckedReset};
+pub use compensation::{Compensation, Passivity, PassivityState, Predictor, MAX_LOOP_DELAY};
 pub use low_pass::LowPass;
 pub use m1::M1;
 pub use m2::M2;
@@ -111,6 +113,18 @@ pub struct HlsConfig {
     pub p1_cutoff_hz: f64,
     /// M2: the vehicle map.
     pub vehicle_map: VehicleMap,
+    /// M1, M3: the delay compensation.
+    pub compensation: Compensation,
+    /// The known loop delay (control periods): how old a measurement is when the command
+    /// computed from it reaches the facility, measurement and command delays together. The
+    /// predictor propagates over it; the passivity controller waits that long for its damping to
+    /// show in the measurements.
+    pub loop_delay: usize,
+    /// The passivity controller's largest joint damping `β_max` (1/s).
+    pub max_damping: f64,
+    /// M3 with prediction: the known set-point delay of the vehicle (s), by which the pose and
+    /// twist set-points are sent ahead.
+    pub vehicle_delay: f64,
 }
 
 impl HlsConfig {
@@ -130,7 +144,7 @@ impl HlsConfig {
                 reason: "must be positive",
             });
         }
-        Ok(())
+        compensation::check(self.loop_delay, self.max_damping, self.vehicle_delay)
     }
 
     /// The input checks of an HLS on `facility` with these parameters.
@@ -145,6 +159,10 @@ impl Default for HlsConfig {
             limit_tolerance: 0.02,
             p1_cutoff_hz: 10.0,
             vehicle_map: VehicleMap::General,
+            compensation: Compensation::None,
+            loop_delay: 1,
+            max_damping: 200.0,
+            vehicle_delay: 0.0,
         }
     }
 }
@@ -225,6 +243,11 @@ pub trait Hls {
     /// [`Hls::step`] on checked inputs.
     fn step_checked(&mut self, p: CheckedPeriod<'_>) -> Result<&FacilityCommand>;
 
+    /// The passivity observer's report of the last step, for the modalities that run one (M1,
+    /// M3).
+    fn passivity(&self) -> Option<&PassivityState> {
+        None
+    }
     /// Number of arm joints.
     fn nq(&self) -> usize {
         self.validator().nq()
@@ -262,6 +285,9 @@ impl<H: Hls + ?Sized> Hls for Box<H> {
     }
     fn state(&self) -> &OrbitalState {
         (**self).state()
+    }
+    fn passivity(&self) -> Option<&PassivityState> {
+        (**self).passivity()
     }
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
         (**self).reset_checked(r)

@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use crate::error::{Error, Result};
 use crate::hls::{
     CheckedMeasurement, CheckedPeriod, CheckedReset, FacilityCommand, Hls, Measurement, Method,
-    ObswCommand, OrbitalRobot, OrbitalState, Validator,
+    ObswCommand, OrbitalRobot, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
 use crate::model::Model;
@@ -280,6 +280,10 @@ impl<H: Hls> Hls for Supervisor<H> {
 
     fn state(&self) -> &OrbitalState {
         self.inner.state()
+    }
+
+    fn passivity(&self) -> Option<&PassivityState> {
+        self.inner.passivity()
     }
 
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {

@@ -1,7 +1,7 @@
 //! The JSON messages of the log, borrowing the run's buffers.
 
 use nalgebra::{Rotation3, UnitQuaternion};
-use orbhls_core::hls::{OrbitalState, VehicleMeasurement};
+use orbhls_core::hls::{OrbitalState, PassivityState, VehicleMeasurement};
 use orbhls_core::{Force, Motion, Se3};
 use serde::Serialize;
 
@@ -36,6 +36,8 @@ pub struct StepRecord<'a> {
     pub plant_base: Option<BaseState>,
     /// The momentum map measured on a vehicle facility.
     pub facility_momentum: Option<Force>,
+    /// The HLS's passivity observer (M1, M3).
+    pub passivity: Option<PassivityState>,
 }
 
 /// A quaternion `(x, y, z, w)`.
@@ -238,5 +240,29 @@ pub(crate) fn plant<'a>(r: &StepRecord<'a>) -> PlantMsg<'a> {
             })
         }),
         momentum_map: r.facility_momentum.as_ref().map(f6),
+    }
+}
+
+/// `/hls/passivity`.
+#[derive(Serialize)]
+pub struct PassivityMsg {
+    t: f64,
+    observed: f64,
+    kinetic_energy: f64,
+    port_work: f64,
+    damping: f64,
+    dissipation: f64,
+    dissipated: f64,
+}
+
+pub(crate) fn passivity(t: f64, p: &PassivityState) -> PassivityMsg {
+    PassivityMsg {
+        t,
+        observed: p.observed,
+        kinetic_energy: p.kinetic_energy,
+        port_work: p.port_work,
+        damping: p.damping,
+        dissipation: p.dissipation,
+        dissipated: p.dissipated,
     }
 }

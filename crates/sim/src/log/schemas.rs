@@ -125,6 +125,21 @@ pub fn for_topic(topic: &str) -> (&'static str, Value) {
     match topic {
         "/orbital_state" => ("orbhls.OrbitalState", state("orbhls.OrbitalState")),
         "/reference_state" => ("orbhls.OrbitalState", state("orbhls.OrbitalState")),
+        "/hls/passivity" => (
+            "orbhls.Passivity",
+            object(
+                "orbhls.Passivity",
+                json!({
+                    "t": num(),
+                    "observed": json!({"type": "number", "description": "energy the loop has dissipated since the start (J); negative when it created energy"}),
+                    "kinetic_energy": json!({"type": "number", "description": "the orbital robot's kinetic energy (J)"}),
+                    "port_work": json!({"type": "number", "description": "work of the OBSW and the external wrench (J)"}),
+                    "damping": json!({"type": "number", "description": "the passivity controller's joint damping (1/s)"}),
+                    "dissipation": json!({"type": "number", "description": "energy the damping dissipates in this period (J)"}),
+                    "dissipated": json!({"type": "number", "description": "energy the damping has dissipated (J)"})
+                }),
+            ),
+        ),
         "/obsw_command" => (
             "orbhls.ObswCommand",
             object(

@@ -307,7 +307,9 @@ impl PyHls {
     /// The passivity observer of the last step (M1, M3; ``None`` for the others): a dict of
     /// ``observed`` (J, the energy the loop has dissipated since the reset; negative when it
     /// created energy), ``kinetic_energy`` (J), ``port_work`` (J), ``damping`` (1/s, this
-    /// period's), ``dissipation`` (J, this period's) and ``dissipated`` (J, in all).
+    /// period's), ``dissipation`` (J, this period's) and ``dissipated`` (J, in all); for M3 also
+    /// ``port_observed`` (J, the port between the simulated spacecraft and the vehicle),
+    /// ``port_damping`` (1/s, the locked-momentum damping) and ``port_dissipated`` (J).
     #[getter]
     fn passivity<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(p) = self.lock().passivity().copied() else {
@@ -320,6 +322,9 @@ impl PyHls {
         d.set_item("damping", p.damping)?;
         d.set_item("dissipation", p.dissipation)?;
         d.set_item("dissipated", p.dissipated)?;
+        d.set_item("port_observed", p.port_observed)?;
+        d.set_item("port_damping", p.port_damping)?;
+        d.set_item("port_dissipated", p.port_dissipated)?;
         Ok(Some(d))
     }
 

@@ -553,13 +553,15 @@ impl PyScenario {
             )));
         }
         let table = toml_table(d, "")?;
-        let parsed: ScenarioConfig = toml::Value::Table(table).try_into().map_err(|e| {
+        let raw = table.clone();
+        let mut parsed: ScenarioConfig = toml::Value::Table(table).try_into().map_err(|e| {
             let msg = e.to_string();
             OrbhlsError::new_err(format!(
                 "{DICT_LABEL}: {}",
                 msg.trim_end().replace('\n', " ")
             ))
         })?;
+        orbhls_sim::scenario::config::known_delays(&mut parsed, &raw);
         // The models are found relative to `dir`; with no `name` key the scenario is
         // called "scenario".
         let path: &Path = &dir.join("scenario");

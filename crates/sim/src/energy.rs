@@ -18,6 +18,11 @@ pub struct PassivitySummary {
     pub damping_max: f64,
     /// Periods with a non-zero damping.
     pub damped_periods: usize,
+    /// M3: the lowest energy observed at the port between the simulated spacecraft and the
+    /// vehicle (J).
+    pub port_observed_min: f64,
+    /// M3: what the locked-momentum damping dissipated (J).
+    pub port_dissipated: f64,
 }
 
 /// Accumulates a [`PassivitySummary`].
@@ -29,6 +34,7 @@ impl PassivityTrack {
     pub fn update(&mut self, p: &PassivityState) {
         let s = self.0.get_or_insert(PassivitySummary {
             observed_min: f64::INFINITY,
+            port_observed_min: f64::INFINITY,
             ..PassivitySummary::default()
         });
         s.observed_min = s.observed_min.min(p.observed);
@@ -36,6 +42,8 @@ impl PassivityTrack {
         s.dissipated = p.dissipated;
         s.damping_max = s.damping_max.max(p.damping);
         s.damped_periods += usize::from(p.damping > 0.0);
+        s.port_observed_min = s.port_observed_min.min(p.port_observed);
+        s.port_dissipated = p.port_dissipated;
     }
 
     /// The summary, if the HLS has an observer.

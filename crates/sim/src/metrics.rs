@@ -135,6 +135,8 @@ pub struct Summary {
     /// when there is one, so that the summary of a nominal run keeps its keys.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultRecord>,
+    /// The HLS's delay compensation (`none`, `prediction`, `passivity`, `both`).
+    pub compensation: String,
     /// M1, M3: the HLS's passivity observer over the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub passivity: Option<crate::energy::PassivitySummary>,
@@ -342,6 +344,7 @@ impl Metrics {
             limits,
             wall_time_s,
             faults: Vec::new(),
+            compensation: String::new(),
             passivity: None,
         }
     }

@@ -90,6 +90,7 @@ pub struct Runner {
     last_stamp: f64,
     faults: Vec<FaultRecord>,
     passivity: PassivityTrack,
+    compensation: &'static str,
     deterministic: bool,
 }
 
@@ -181,6 +182,7 @@ impl Runner {
             last_stamp: f64::NEG_INFINITY,
             faults: Vec::new(),
             passivity: PassivityTrack::default(),
+            compensation: c.hls.compensation.name(),
             deterministic: opts.deterministic,
         })
     }
@@ -365,6 +367,7 @@ impl Runner {
         );
         summary.faults = std::mem::take(&mut self.faults);
         summary.passivity = self.passivity.summary();
+        summary.compensation = self.compensation.to_string();
         if self.deterministic {
             summary.clear_wall_clock();
         }

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use common::{scenario_path, temp_path};
 use orbhls_core::hls::Method;
-use orbhls_sim::log::TOPICS;
+use orbhls_sim::log::{PASSIVITY_TOPIC, TOPICS};
 use orbhls_sim::run::{run, RunOptions};
 use orbhls_sim::scenario;
 
@@ -52,6 +52,18 @@ fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
                 m.channel.topic
             );
         }
+        if m.channel.topic == PASSIVITY_TOPIC {
+            assert_eq!(schema["title"], "orbhls.Passivity");
+            for k in [
+                "observed",
+                "kinetic_energy",
+                "damping",
+                "dissipated",
+                "port_observed",
+            ] {
+                assert!(msg[k].as_f64().unwrap().is_finite(), "{k}");
+            }
+        }
         if m.channel.topic == "/tf" {
             assert_eq!(schema["title"], "foxglove.FrameTransforms");
             let tf = msg["transforms"].as_array().unwrap();
@@ -70,7 +82,9 @@ fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
             .push(m.log_time);
     }
     let topics: Vec<&str> = per_topic.keys().map(|s| s.as_str()).collect();
+    // M1 and M3 log their passivity observer as well.
     let mut expected: Vec<&str> = TOPICS.to_vec();
+    expected.push(PASSIVITY_TOPIC);
     expected.sort();
     assert_eq!(topics, expected);
     for (topic, times) in &per_topic {
@@ -82,8 +96,8 @@ fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
         .unwrap()
         .expect("a summary section");
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, (steps * TOPICS.len()) as u64);
-    assert_eq!(stats.channel_count as usize, TOPICS.len());
+    assert_eq!(stats.message_count, (steps * (TOPICS.len() + 1)) as u64);
+    assert_eq!(stats.channel_count as usize, TOPICS.len() + 1);
 }
 
 #[test]

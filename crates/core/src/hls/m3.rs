@@ -98,11 +98,16 @@ impl Hls for M3 {
         let (c, dt) = (p.command(), p.dt());
         let m = self.comp.predictor.measurement(p.measurement().get());
         let vehicle = m.vehicle.ok_or(Error::Missing("vehicle pose and twist"))?;
+        let g_b = self.sim.state.g_b;
         let orb = self
             .sim
             .at(&m)?
             .accelerations(c.tau_hat, &c.f_b_hat, &m.f_e)?;
         self.comp.passivity.update(&orb, m.q, m.qd, dt);
+        let f_d = self
+            .comp
+            .passivity
+            .vehicle_port(&orb, &g_b, &vehicle.pose, dt);
         let (qdd, vdot_b) = (self.comp.passivity.qdd(), self.comp.passivity.vdot_b());
         let mut unused = Force::zero();
         self.facility.inverse_dynamics(
@@ -113,7 +118,7 @@ impl Hls for M3 {
             &mut unused,
             self.cmd.tau.as_mut_slice(),
         )?;
-        let (v_b, w_b) = (orb.lp().v_b, orb.base_wrench(&c.f_b_hat));
+        let (v_b, w_b) = (orb.lp().v_b, orb.base_wrench(&c.f_b_hat) + f_d);
         let mut next = self.sim.state;
         integrate_momentum_map(&mut next, &v_b, &w_b, dt);
         let (d, v_next) = (self.lead, v_b + vdot_b * dt);

@@ -253,6 +253,9 @@ pub struct PassivityMsg {
     damping: f64,
     dissipation: f64,
     dissipated: f64,
+    port_observed: f64,
+    port_damping: f64,
+    port_dissipated: f64,
 }
 
 pub(crate) fn passivity(t: f64, p: &PassivityState) -> PassivityMsg {
@@ -264,5 +267,8 @@ pub(crate) fn passivity(t: f64, p: &PassivityState) -> PassivityMsg {
         damping: p.damping,
         dissipation: p.dissipation,
         dissipated: p.dissipated,
+        port_observed: p.port_observed,
+        port_damping: p.port_damping,
+        port_dissipated: p.port_dissipated,
     }
 }

@@ -136,7 +136,10 @@ pub fn for_topic(topic: &str) -> (&'static str, Value) {
                     "port_work": json!({"type": "number", "description": "work of the OBSW and the external wrench (J)"}),
                     "damping": json!({"type": "number", "description": "the passivity controller's joint damping (1/s)"}),
                     "dissipation": json!({"type": "number", "description": "energy the damping dissipates in this period (J)"}),
-                    "dissipated": json!({"type": "number", "description": "energy the damping has dissipated (J)"})
+                    "dissipated": json!({"type": "number", "description": "energy the damping has dissipated (J)"}),
+                    "port_observed": json!({"type": "number", "description": "M3: energy the port between the simulated spacecraft and the vehicle has dissipated (J)"}),
+                    "port_damping": json!({"type": "number", "description": "M3: damping of the locked momentum (1/s)"}),
+                    "port_dissipated": json!({"type": "number", "description": "M3: energy the locked-momentum damping has dissipated (J)"})
                 }),
             ),
         ),

@@ -37,7 +37,10 @@ pub struct ScenarioConfig {
     /// The facility.
     pub facility: FacilityConfig,
     /// HLS options (`orbhls_core::hls::HlsConfig`: `p1_cutoff_hz`, `limit_tolerance`,
-    /// `vehicle_map`).
+    /// `vehicle_map`, and the delay compensation `compensation`, `loop_delay`, `max_damping`,
+    /// `vehicle_delay`). Unless given, `compensation` is `"both"`, `loop_delay` is the scenario's own,
+    /// `sensors.measurement_delay + sensors.command_delay`, and `vehicle_delay` the admittance
+    /// vehicle's set-point delay `delay_cycles / interface_hz` (see [`known_delays`]).
     #[serde(default)]
     pub hls: HlsConfig,
     /// Sensors and delays.
@@ -609,5 +612,29 @@ pub mod defaults {
     /// Spacecraft bandwidth (Hz).
     pub fn base_hz() -> f64 {
         0.1
+    }
+}
+
+/// The delay compensation of a scenario whose `[hls]` table (in `raw`, the parsed file) does not
+/// set it: both the predictor and the passivity controller (the best of the variants measured in
+/// the validation report), over the delays the scenario knows, the loop delay of the sensors and
+/// the vehicle's set-point delay.
+pub fn known_delays(config: &mut ScenarioConfig, raw: &toml::Table) {
+    let given = |key: &str| {
+        raw.get("hls")
+            .and_then(|h| h.as_table())
+            .is_some_and(|h| h.contains_key(key))
+    };
+    if !given("compensation") {
+        config.hls.compensation = orbhls_core::hls::Compensation::Both;
+    }
+    if !given("loop_delay") {
+        config.hls.loop_delay = config.sensors.measurement_delay + config.sensors.command_delay;
+    }
+    if !given("vehicle_delay") && config.facility.kind == FacilityKind::AdmittanceVehicle {
+        let v = &config.facility.vehicle;
+        if v.interface_hz > 0.0 {
+            config.hls.vehicle_delay = v.delay_cycles as f64 / v.interface_hz;
+        }
     }
 }

@@ -49,8 +49,11 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scenario> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| SimError::config(&file, format!("cannot read the scenario: {e}")))?;
-    let config: ScenarioConfig =
+    let mut config: ScenarioConfig =
         toml::from_str(&text).map_err(|e| SimError::config(&file, e.to_string()))?;
+    let raw: toml::Table =
+        toml::from_str(&text).map_err(|e| SimError::config(&file, e.to_string()))?;
+    config::known_delays(&mut config, &raw);
     from_config(path, config)
 }
 

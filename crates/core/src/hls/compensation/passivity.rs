@@ -18,7 +18,7 @@ use nalgebra::DVector;
 
 use crate::hls::ObswCommand;
 use crate::orbital::Accelerated;
-use crate::spatial::{Force, Motion};
+use crate::spatial::{log_se3, Force, Motion, Se3};
 
 /// What the observer and the controller report each period.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,6 +36,15 @@ pub struct PassivityState {
     pub dissipation: f64,
     /// Everything the damping has dissipated since the reset (J).
     pub dissipated: f64,
+    /// M3: `W_v`, the energy the port between the simulated spacecraft and the vehicle has
+    /// dissipated since the reset (J), `Σ ½(F_k + F_{k−1})·(δ_k − δ_{k−1})` with `F = J_bᵀ F_e`
+    /// and `δ = log(g_b⁻¹ ḡ_b)` the measured vehicle's displacement from the simulated
+    /// spacecraft; negative when the vehicle's lag created energy.
+    pub port_observed: f64,
+    /// M3: the damping `α` of the locked momentum in this period (1/s).
+    pub port_damping: f64,
+    /// M3: everything the locked-momentum damping has dissipated (J).
+    pub port_dissipated: f64,
 }
 
 impl PassivityState {
@@ -55,6 +64,8 @@ struct Previous {
     f_b_hat: Force,
     v_b: Motion,
     p_e: f64,
+    port_wrench: Force,
+    delta: Motion,
     kinetic_energy: f64,
     dt: f64,
     valid: bool,
@@ -81,6 +92,9 @@ struct Next {
     v_b: Motion,
     p_e: f64,
     vdot_b: Motion,
+    port_wrench: Force,
+    delta: Motion,
+    damping_wrench: Force,
 }
 
 impl Passivity {
@@ -97,6 +111,8 @@ impl Passivity {
                 f_b_hat: Force::zero(),
                 v_b: Motion::zero(),
                 p_e: 0.0,
+                port_wrench: Force::zero(),
+                delta: Motion::zero(),
                 kinetic_energy: 0.0,
                 dt: 0.0,
                 valid: false,
@@ -179,11 +195,48 @@ impl Passivity {
             p_e,
             // `V̇_b` with the damping: `−M_b⁻¹ M_bq (−β q̇) = β A_l q̇ = β (μ − V_b)`.
             vdot_b: lp.vdot_b() + (lp.mu() - v_b) * beta,
+            port_wrench: lp.jt_fe_b(),
+            delta: Motion::zero(),
+            damping_wrench: Force::zero(),
         };
         for i in 0..n {
             self.qdd[i] = lp.qdd()[i] - beta * qd[i];
         }
         self.qdd.as_slice()
+    }
+
+    /// M3, after [`Passivity::update`]: the port between the simulated spacecraft (pose `g_b`)
+    /// and the vehicle (measured pose `g_meas`). While the external wrench acts, the controller
+    /// damps the locked momentum, `F_d = −α p` (`p = M_b μ`) with the joint torque `A_lᵀ F_d`
+    /// that leaves `q̈*` as it is: its power is `F_d·μ = −α μᵀ M_b μ`, so that
+    /// `α = −W_v / (μᵀ M_b μ h)`, at most `β_max` and `1/h`; `V̇_b` gains `M_b⁻¹ F_d = −α μ`.
+    /// Returns `F_d` (in `{B}`), zero out of contact: `𝒥` changes only while a wrench acts.
+    pub fn vehicle_port(&mut self, orb: &Accelerated, g_b: &Se3, g_meas: &Se3, dt: f64) -> Force {
+        let lp = orb.lp();
+        let delta = log_se3(&g_b.inv_compose(g_meas));
+        let w = self.next.port_wrench;
+        let mut s = self.next.state;
+        if self.prev.valid {
+            let step = delta - self.prev.delta;
+            s.port_observed += step.dot(&((w + self.prev.port_wrench) * 0.5));
+        }
+        let (mu, p) = (lp.mu(), lp.p());
+        let rate = mu.dot(&p) * dt;
+        let alpha = if self.enabled && w != Force::zero() && s.port_observed < 0.0 && rate > 0.0 {
+            (-s.port_observed / rate)
+                .min(self.max_damping)
+                .min(1.0 / dt)
+        } else {
+            0.0
+        };
+        s.port_damping = alpha;
+        s.port_observed += alpha * rate;
+        s.port_dissipated += alpha * rate;
+        self.next.state = s;
+        self.next.delta = delta;
+        self.next.damping_wrench = p * -alpha;
+        self.next.vdot_b = self.next.vdot_b - mu * alpha;
+        self.next.damping_wrench
     }
 
     /// Keeps the last [`Passivity::update`] (the period's command was sent), with the same
@@ -195,6 +248,8 @@ impl Passivity {
         self.prev.f_b_hat = c.f_b_hat;
         self.prev.v_b = self.next.v_b;
         self.prev.p_e = self.next.p_e;
+        self.prev.port_wrench = self.next.port_wrench;
+        self.prev.delta = self.next.delta;
         self.prev.kinetic_energy = self.state.kinetic_energy;
         self.prev.dt = dt;
         self.prev.valid = true;

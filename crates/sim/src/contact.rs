@@ -92,6 +92,14 @@ pub struct ContactStatus {
     pub depth: f64,
     /// Normal force (N), never negative.
     pub normal_force: f64,
+    /// Velocity of the contact point relative to the structure along the outward normal
+    /// (m/s, negative while approaching), zero when not touching.
+    pub normal_velocity: f64,
+    /// Force part of the total external wrench, in the lab (inertial) frame (N).
+    pub force: Vec3,
+    /// Power of the total external wrench on the tool, `F_e · V_e` with both at the tool
+    /// frame in that frame (W; positive when the environment gives energy to the robot).
+    pub power: f64,
 }
 
 impl ContactStatus {
@@ -121,6 +129,9 @@ impl ContactModel {
             pushing: false,
             depth,
             normal_force: f_n,
+            normal_velocity: vn,
+            force: f_lab,
+            power: 0.0,
         };
         (Force::new(f, self.point.cross(&f)), status)
     }
@@ -179,7 +190,7 @@ pub struct Environment {
 
 impl Environment {
     /// The total external wrench at the tool (tool frame) at time `t`, for the tool pose in
-    /// the lab and its body twist.
+    /// the lab and its body twist; the status carries its force in the lab and its power.
     pub fn wrench(&self, t: f64, g_e: &Se3, v_e: &Motion) -> (Force, ContactStatus) {
         let (mut w, mut status) = self.contact.wrench(&self.structure, g_e, v_e);
         for p in &self.pushes {
@@ -187,6 +198,10 @@ impl Environment {
                 w += p.at(t);
                 status.pushing = true;
             }
+        }
+        if status.active() {
+            status.force = g_e.rot * w.lin;
+            status.power = v_e.dot(&w);
         }
         (w, status)
     }

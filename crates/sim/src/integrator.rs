@@ -14,6 +14,11 @@ use crate::error::Result;
 pub trait LieField {
     /// Writes `ż` into `dz` and returns the body twist `V` of `g`.
     fn eval(&mut self, t: f64, g: &Se3, z: &[f64], dz: &mut [f64]) -> Result<Motion>;
+    /// A scalar rate computed by the last `eval` (a power), integrated by the same stages
+    /// ([`Rkmk4::step`] returns its integral); zero unless a field defines it.
+    fn integrand(&self) -> f64 {
+        0.0
+    }
 }
 
 /// The RKMK4 stepper with its stage buffers, allocated once.
@@ -37,7 +42,8 @@ impl Rkmk4 {
         }
     }
 
-    /// Advances `(g, z)` from `t` by `h`.
+    /// Advances `(g, z)` from `t` by `h`; returns the integral over the step of the field's
+    /// [`LieField::integrand`] by the method's quadrature `h/6 (k₁ + 2k₂ + 2k₃ + k₄)`.
     pub fn step<F: LieField>(
         &mut self,
         field: &mut F,
@@ -45,13 +51,15 @@ impl Rkmk4 {
         g: &mut Se3,
         z: &mut [f64],
         h: f64,
-    ) -> Result<()> {
+    ) -> Result<f64> {
         let (mut xi, mut gs) = (Motion::zero(), *g);
+        let mut integral = 0.0;
         let mut sum_xi = Motion::zero();
         self.zs.copy_from_slice(z);
         self.sum.fill(0.0);
         for stage in 0..4 {
             let v = field.eval(t + NODES[stage] * h, &gs, &self.zs, &mut self.kz)?;
+            integral += WEIGHTS[stage] * field.integrand();
             let kxi = dexp_inv(&xi, &v);
             sum_xi += kxi * WEIGHTS[stage];
             for (s, k) in self.sum.iter_mut().zip(&self.kz) {
@@ -70,7 +78,7 @@ impl Rkmk4 {
         for (z0, s) in z.iter_mut().zip(&self.sum) {
             *z0 += h / 6.0 * s;
         }
-        Ok(())
+        Ok(h / 6.0 * integral)
     }
 }
 

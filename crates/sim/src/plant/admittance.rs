@@ -68,6 +68,7 @@ pub struct AdmittanceVehicle {
     queue: Vec<Sample>,
     next_sample: f64,
     stats: PlantStats,
+    work: f64,
 }
 
 /// Per-stage buffers.
@@ -117,6 +118,7 @@ impl AdmittanceVehicle {
             z,
             substeps: substeps.max(1),
             stats: PlantStats::default(),
+            work: 0.0,
         }
     }
 
@@ -151,6 +153,7 @@ struct Field<'a> {
     servo: &'a ServoParams,
     reference: &'a Sample,
     s: &'a mut Scratch,
+    power: f64,
 }
 
 impl Field<'_> {
@@ -195,7 +198,8 @@ impl LieField for Field<'_> {
         let arm = &mut *self.arm;
         rnea(&arm.model, &mut arm.data, g, q, &s.v, &s.a).map_err(core)?;
         let (g_e, v_e) = arm.tool_motion().map_err(core)?;
-        let (w, _) = self.env.wrench(t, &g.compose(&g_e), &v_e);
+        let (w, status) = self.env.wrench(t, &g.compose(&g_e), &v_e);
+        self.power = status.power;
         s.gen.fill(0.0);
         for i in 0..n {
             s.gen[6 + i] = -arm.data.tau[6 + i];
@@ -210,6 +214,9 @@ impl LieField for Field<'_> {
         dz[6..6 + n].copy_from_slice(qd);
         dz[6 + n..].copy_from_slice(&s.gen[6..]);
         Ok(v_b)
+    }
+    fn integrand(&self) -> f64 {
+        self.power
     }
 }
 
@@ -267,8 +274,9 @@ impl Plant for AdmittanceVehicle {
                 servo: &self.servo,
                 reference: &reference,
                 s: &mut self.scratch,
+                power: 0.0,
             };
-            self.rk.step(&mut field, tk, &mut self.g, &mut self.z, h)?;
+            self.work += self.rk.step(&mut field, tk, &mut self.g, &mut self.z, h)?;
             limited |= self.scratch.limited;
         }
         if limited {
@@ -278,6 +286,9 @@ impl Plant for AdmittanceVehicle {
     }
     fn stats(&self) -> PlantStats {
         self.stats
+    }
+    fn contact_work(&self) -> f64 {
+        self.work
     }
 }
 

@@ -17,6 +17,7 @@ pub struct FixedBase {
     rk: Rkmk4,
     substeps: usize,
     stats: PlantStats,
+    work: f64,
 }
 
 impl FixedBase {
@@ -33,6 +34,7 @@ impl FixedBase {
             z,
             substeps: substeps.max(1),
             stats: PlantStats::default(),
+            work: 0.0,
         }
     }
 
@@ -47,6 +49,7 @@ struct Field<'a> {
     arm: &'a mut Arm,
     env: &'a Environment,
     gen: &'a mut [f64],
+    power: f64,
 }
 
 impl LieField for Field<'_> {
@@ -54,10 +57,11 @@ impl LieField for Field<'_> {
         let n = self.gen.len();
         let (q, qd) = z.split_at(n);
         let core = |e| SimError::core(t, e);
-        let (w, _) = self
+        let (w, status) = self
             .arm
             .environment_wrench(self.env, t, &Se3::identity(), q, qd)
             .map_err(core)?;
+        self.power = status.power;
         self.gen.fill(0.0);
         self.arm.add_joint_torques(qd, self.gen, 0);
         self.arm.add_tool_wrench(q, &w, self.gen).map_err(core)?;
@@ -66,6 +70,9 @@ impl LieField for Field<'_> {
         dz[..n].copy_from_slice(qd);
         dz[n..].copy_from_slice(arm.data.ddq.as_slice());
         Ok(Motion::zero())
+    }
+    fn integrand(&self) -> f64 {
+        self.power
     }
 }
 
@@ -111,14 +118,19 @@ impl Plant for FixedBase {
                 arm: &mut self.arm,
                 env,
                 gen: &mut self.gen,
+                power: 0.0,
             };
-            self.rk
+            self.work += self
+                .rk
                 .step(&mut field, t + k as f64 * h, &mut g, &mut self.z, h)?;
         }
         check_finite(&self.z, t + dt)
     }
     fn stats(&self) -> PlantStats {
         self.stats
+    }
+    fn contact_work(&self) -> f64 {
+        self.work
     }
 }
 

@@ -22,6 +22,7 @@ pub struct ImpedanceVehicle {
     rk: Rkmk4,
     substeps: usize,
     stats: PlantStats,
+    work: f64,
 }
 
 impl ImpedanceVehicle {
@@ -47,6 +48,7 @@ impl ImpedanceVehicle {
             z,
             substeps: substeps.max(1),
             stats: PlantStats::default(),
+            work: 0.0,
         }
     }
 
@@ -61,6 +63,7 @@ struct Field<'a> {
     env: &'a Environment,
     wrench: Force,
     gen: &'a mut [f64],
+    power: f64,
 }
 
 impl LieField for Field<'_> {
@@ -68,10 +71,11 @@ impl LieField for Field<'_> {
         let n = self.gen.len() - 6;
         let (q, v) = z.split_at(n);
         let core = |e| SimError::core(t, e);
-        let (w, _) = self
+        let (w, status) = self
             .arm
             .environment_wrench(self.env, t, g, q, v)
             .map_err(core)?;
+        self.power = status.power;
         self.gen.fill(0.0);
         self.wrench.write_to(&mut self.gen[..6]);
         self.arm.add_joint_torques(&v[6..], self.gen, 6);
@@ -81,6 +85,9 @@ impl LieField for Field<'_> {
         dz[..n].copy_from_slice(&v[6..]);
         dz[n..].copy_from_slice(arm.data.ddq.as_slice());
         Ok(Motion::from_slice(&v[..6]))
+    }
+    fn integrand(&self) -> f64 {
+        self.power
     }
 }
 
@@ -132,13 +139,18 @@ impl Plant for ImpedanceVehicle {
                 env,
                 wrench: cmd.vehicle_wrench,
                 gen: &mut self.gen,
+                power: 0.0,
             };
-            self.rk
+            self.work += self
+                .rk
                 .step(&mut field, t + k as f64 * h, &mut self.g, &mut self.z, h)?;
         }
         check_finite(&self.z, t + dt)
     }
     fn stats(&self) -> PlantStats {
         self.stats
+    }
+    fn contact_work(&self) -> f64 {
+        self.work
     }
 }

@@ -102,4 +102,7 @@ pub trait Plant {
     fn advance(&mut self, cmd: &Actuation, env: &Environment, t: f64, dt: f64) -> Result<()>;
     /// The limits hit so far.
     fn stats(&self) -> PlantStats;
+    /// The work of the environment's wrench on the arm since the start (J), `∫ F_e · V_e dt`
+    /// by the integrator's quadrature of the power at its stages.
+    fn contact_work(&self) -> f64;
 }

@@ -9,6 +9,7 @@
 //! - [`sensors`]: encoders, velocity estimation, the F/T sensor, the vehicle's twist estimate
 //!   and delays, all seeded;
 //! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
+//! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
@@ -23,6 +24,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod contact;
+pub mod energy;
 pub mod error;
 pub mod integrator;
 pub mod log;

@@ -5,9 +5,12 @@
 //! Channels: `/orbital_state` (the HLS's `g_b, V_b, μ, 𝒥, q, q̇`), `/reference_state`,
 //! `/obsw_command`, `/facility_command`, `/measurement`, `/contact` (true wrench at the tool
 //! and status, of the facility and of the reference), `/plant_state` (the facility's true
-//! joints and vehicle, and the momentum map measured on it) and `/tf`
+//! joints and vehicle, and the momentum map measured on it), `/tf`
 //! (`foxglove.FrameTransforms`: the HLS's spacecraft and arm under `hls/`, the reference under
-//! `reference/`, the facility under `facility/`, all from the frame `world`).
+//! `reference/`, the facility under `facility/`, all from the frame `world`) and
+//! `/contact/power` (the energy balance of the HLS run and of the reference: the power of the
+//! external wrench, its work so far, the kinetic energy of the orbital robot, the work of the
+//! OBSW's actuation and the energy created, see [`crate::energy::EnergyBalance`]).
 //!
 //! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
 //! `orbhls.SafetyFault`: `t`, `quantity`, `index`, `value`, `limit`, `message`) with one
@@ -32,7 +35,7 @@ pub use messages::StepRecord;
 pub use tf::TransformTree;
 
 /// The channels, in the order of [`TOPICS`].
-pub const TOPICS: [&str; 8] = [
+pub const TOPICS: [&str; 9] = [
     "/orbital_state",
     "/reference_state",
     "/obsw_command",
@@ -41,6 +44,7 @@ pub const TOPICS: [&str; 8] = [
     "/contact",
     "/plant_state",
     "/tf",
+    "/contact/power",
 ];
 
 /// The channel of the safety supervisor's faults (created at the first fault).
@@ -50,7 +54,7 @@ pub const FAULT_TOPIC: &str = "/safety/fault";
 pub struct McapLog {
     writer: Writer<BufWriter<File>>,
     path: String,
-    channels: [u16; 8],
+    channels: [u16; 9],
     sequence: u32,
     buf: Vec<u8>,
     tf: TransformTree,
@@ -77,7 +81,7 @@ impl McapLog {
         let mut writer = options
             .create(BufWriter::new(file))
             .map_err(|e| output_error(&p, e))?;
-        let mut channels = [0u16; 8];
+        let mut channels = [0u16; 9];
         for (i, topic) in TOPICS.iter().enumerate() {
             let (name, schema) = schemas::for_topic(topic);
             let data = serde_json::to_vec(&schema).map_err(|e| output_error(&p, e))?;
@@ -142,6 +146,7 @@ impl McapLog {
         self.writer
             .write_to_known_channel(&header, &self.buf)
             .map_err(|e| output_error(&self.path, e))?;
+        self.write(8, t_ns, &messages::power(r))?;
         self.sequence = self.sequence.wrapping_add(1);
         Ok(())
     }

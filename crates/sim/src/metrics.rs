@@ -1,5 +1,8 @@
 //! Scores of a run: momentum drift before contact, tracking errors against the reference,
-//! contact statistics and the timing of the HLS step. [`Summary`] is the JSON summary.
+//! contact statistics, the contact fidelity contact by contact ([`contacts`]) and the timing of
+//! the HLS step. [`Summary`] is the JSON summary.
+
+pub mod contacts;
 
 use orbhls_core::hls::OrbitalState;
 use orbhls_core::spatial::log_so3;
@@ -7,6 +10,7 @@ use orbhls_core::Force;
 use serde::Serialize;
 
 use crate::contact::ContactStatus;
+use contacts::{ContactFidelity, ContactSample, ContactTrack};
 
 /// A linear and an angular magnitude (N s and N m s for momenta).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -135,6 +139,9 @@ pub struct Summary {
     /// when there is one, so that the summary of a nominal run keeps its keys.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultRecord>,
+    /// The HLS run's contacts one by one, each with the reference's contact of the same rank
+    /// (see [`contacts`]).
+    pub contacts: Vec<ContactFidelity>,
 }
 
 impl Summary {
@@ -236,6 +243,18 @@ pub struct Sample<'a> {
     pub reference: &'a OrbitalState,
     /// The reference's contact status.
     pub ref_status: ContactStatus,
+    /// The kinetic energy of the HLS's orbital state (J).
+    pub hls_kinetic_energy: f64,
+    /// The work of the OBSW's actuation on the HLS's orbital robot over the last period (J).
+    pub hls_actuation_work: f64,
+    /// The work of the external wrench on the facility over the last period (J).
+    pub hls_external_work: f64,
+    /// The kinetic energy of the reference (J).
+    pub ref_kinetic_energy: f64,
+    /// The work of the reference OBSW's actuation over the last period (J).
+    pub ref_actuation_work: f64,
+    /// The work of the external wrench on the reference over the last period (J).
+    pub ref_external_work: f64,
 }
 
 /// Accumulates the scores over a run; no allocation per step.
@@ -245,6 +264,8 @@ pub struct Metrics {
     hls: Track,
     facility: Option<Track>,
     reference: Track,
+    hls_contacts: ContactTrack,
+    ref_contacts: ContactTrack,
     tracking: Tracking,
     tracking_total: Tracking,
     step_us: Vec<f64>,
@@ -258,6 +279,8 @@ impl Metrics {
             hls: Track::default(),
             facility: None,
             reference: Track::default(),
+            hls_contacts: ContactTrack::new(dt),
+            ref_contacts: ContactTrack::new(dt),
             tracking: Tracking::default(),
             tracking_total: Tracking::default(),
             step_us: Vec::with_capacity(steps + 1),
@@ -274,6 +297,20 @@ impl Metrics {
         }
         self.reference
             .update(s.t, &s.reference.momentum_map, &s.ref_status);
+        self.hls_contacts.update(&ContactSample {
+            t: s.t,
+            status: s.hls_status,
+            kinetic_energy: s.hls_kinetic_energy,
+            actuation_work: s.hls_actuation_work,
+            external_work: s.hls_external_work,
+        });
+        self.ref_contacts.update(&ContactSample {
+            t: s.t,
+            status: s.ref_status,
+            kinetic_energy: s.ref_kinetic_energy,
+            actuation_work: s.ref_actuation_work,
+            external_work: s.ref_external_work,
+        });
         if self.hls.first.is_none() && self.reference.first.is_none() {
             self.tracking.update(s.hls, s.reference);
         }
@@ -320,6 +357,8 @@ impl Metrics {
         limits: Limits,
         wall_time_s: f64,
     ) -> Summary {
+        self.hls_contacts.finish();
+        self.ref_contacts.finish();
         Summary {
             scenario: scenario.to_string(),
             method: method.to_string(),
@@ -339,6 +378,7 @@ impl Metrics {
             limits,
             wall_time_s,
             faults: Vec::new(),
+            contacts: contacts::matched(self.hls_contacts.records(), self.ref_contacts.records()),
         }
     }
 }

@@ -5,6 +5,7 @@
 use orbhls_core::{Force, Model, Motion, OrbitalRobot, OrbitalState, Se3};
 
 use crate::contact::{ContactStatus, Environment};
+use crate::energy::kinetic_energy;
 use crate::error::{Result, SimError};
 use crate::obsw::{Obsw, ObswOutput};
 use crate::plant::{Actuation, Arm, Friction, ImpedanceVehicle, Plant};
@@ -87,6 +88,15 @@ impl Reference {
     /// The last OBSW command.
     pub fn command(&self) -> &ObswOutput {
         &self.out
+    }
+    /// The work of the environment's wrench on the orbital robot since the start (J).
+    pub fn contact_work(&self) -> f64 {
+        self.robot.contact_work()
+    }
+    /// The kinetic energy of the last observed state (J).
+    pub fn kinetic_energy(&mut self) -> orbhls_core::Result<f64> {
+        let mu = self.orbital.state().mu;
+        kinetic_energy(&mut self.orbital, self.robot.q(), &mu, self.robot.qd())
     }
     /// The orbital model (no gravity).
     pub fn model(&self) -> &Model {

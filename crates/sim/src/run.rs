@@ -24,6 +24,7 @@ use orbhls_core::safety::Supervisor;
 use orbhls_core::{Force, OrbitalRobot};
 
 use crate::contact::Environment;
+use crate::energy::{kinetic_energy, EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
@@ -81,6 +82,11 @@ pub struct Runner {
     reference: Reference,
     metrics: Metrics,
     facility_momentum: FacilityMomentum,
+    energy_robot: OrbitalRobot,
+    hls_work: WorkMeter,
+    ref_work: WorkMeter,
+    hls_balance: EnergyBalance,
+    ref_balance: EnergyBalance,
     log: Option<McapLog>,
     injections: Vec<FaultInjection>,
     measurement_delay: usize,
@@ -166,6 +172,11 @@ impl Runner {
             facility_momentum: FacilityMomentum(
                 OrbitalRobot::new(&s.orbital, ee).map_err(core_at(0.0))?,
             ),
+            energy_robot: OrbitalRobot::new(&s.orbital, ee).map_err(core_at(0.0))?,
+            hls_work: WorkMeter::new(q0.len()),
+            ref_work: WorkMeter::new(q0.len()),
+            hls_balance: EnergyBalance::default(),
+            ref_balance: EnergyBalance::default(),
             env,
             plant,
             sensors,
@@ -259,6 +270,27 @@ impl Runner {
             .of(self.sensors.reading())
             .map_err(core_at(t))?;
         let ref_contact = self.reference.contact();
+        // The energy balances: a state the model cannot evaluate (a faulty measurement) gives
+        // a NaN kinetic energy rather than ending the run.
+        let hls = self.hls.state();
+        let hls_ke = kinetic_energy(
+            &mut self.energy_robot,
+            hls.q.as_slice(),
+            &hls.mu,
+            hls.qd.as_slice(),
+        )
+        .unwrap_or(f64::NAN);
+        let hls_work = self.hls_work.work(hls, self.dt);
+        self.hls_work.hold(&self.out);
+        let ref_ke = self.reference.kinetic_energy().unwrap_or(f64::NAN);
+        self.ref_work.hold(self.reference.command());
+        let ref_work = self.ref_work.work(self.reference.state(), self.dt);
+        let hls_ext = self.plant.contact_work() - self.hls_balance.exchanged;
+        let ref_ext = self.reference.contact_work() - self.ref_balance.exchanged;
+        self.hls_balance
+            .update(contact.1.power, hls_ke, hls_work, hls_ext);
+        self.ref_balance
+            .update(ref_contact.1.power, ref_ke, ref_work, ref_ext);
         self.metrics.update(&Sample {
             t,
             hls: self.hls.state(),
@@ -266,6 +298,12 @@ impl Runner {
             facility_momentum,
             reference: self.reference.state(),
             ref_status: ref_contact.1,
+            hls_kinetic_energy: hls_ke,
+            hls_actuation_work: hls_work,
+            hls_external_work: hls_ext,
+            ref_kinetic_energy: ref_ke,
+            ref_actuation_work: ref_work,
+            ref_external_work: ref_ext,
         });
         let record = StepRecord {
             t,
@@ -284,6 +322,7 @@ impl Runner {
             plant_qd: self.plant.qd(),
             plant_base: self.plant.base(),
             facility_momentum,
+            energy: (self.hls_balance, self.ref_balance),
         };
         observer(&record);
         if let Some(log) = self.log.as_mut() {

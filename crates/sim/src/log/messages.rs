@@ -6,6 +6,7 @@ use orbhls_core::{Force, Motion, Se3};
 use serde::Serialize;
 
 use crate::contact::ContactStatus;
+use crate::energy::EnergyBalance;
 use crate::obsw::ObswOutput;
 use crate::plant::{Actuation, BaseState};
 use crate::sensors::Reading;
@@ -36,6 +37,9 @@ pub struct StepRecord<'a> {
     pub plant_base: Option<BaseState>,
     /// The momentum map measured on a vehicle facility.
     pub facility_momentum: Option<Force>,
+    /// The energy balances of the HLS run (the facility's true contact power, the HLS's
+    /// orbital state) and of the reference run.
+    pub energy: (EnergyBalance, EnergyBalance),
 }
 
 /// A quaternion `(x, y, z, w)`.
@@ -213,6 +217,42 @@ pub(crate) fn contact(r: &StepRecord) -> ContactMsg {
         t: r.t,
         facility: side(&r.contact),
         reference: side(&r.ref_contact),
+    }
+}
+
+/// One run's energy balance.
+#[derive(Serialize)]
+pub struct PowerSide {
+    power: f64,
+    energy_exchanged: f64,
+    kinetic_energy: f64,
+    actuation_work: f64,
+    energy_created: f64,
+}
+
+fn power_side(b: &EnergyBalance) -> PowerSide {
+    PowerSide {
+        power: b.power,
+        energy_exchanged: b.exchanged,
+        kinetic_energy: b.kinetic,
+        actuation_work: b.actuation,
+        energy_created: b.created,
+    }
+}
+
+/// `/contact/power`.
+#[derive(Serialize)]
+pub struct PowerMsg {
+    t: f64,
+    hls: PowerSide,
+    reference: PowerSide,
+}
+
+pub(crate) fn power(r: &StepRecord) -> PowerMsg {
+    PowerMsg {
+        t: r.t,
+        hls: power_side(&r.energy.0),
+        reference: power_side(&r.energy.1),
     }
 }
 

@@ -85,6 +85,20 @@ fn contact_side() -> Value {
     })
 }
 
+fn power_side(what: &str) -> Value {
+    json!({
+        "type": "object",
+        "description": what,
+        "properties": {
+            "power": {"type": "number", "description": "power of the external wrench on the tool, F_e . V_e (W)"},
+            "energy_exchanged": {"type": "number", "description": "its work over the periods before this one (J)"},
+            "kinetic_energy": {"type": "number", "description": "kinetic energy of the orbital robot (J)"},
+            "actuation_work": {"type": "number", "description": "work of the OBSW's actuation since the start (J)"},
+            "energy_created": {"type": "number", "description": "kinetic_energy - its initial value - energy_exchanged - actuation_work (J)"}
+        }
+    })
+}
+
 fn frame_transforms() -> Value {
     let time = json!({
         "type": "object",
@@ -175,6 +189,17 @@ pub fn for_topic(topic: &str) -> (&'static str, Value) {
                     "qd": array(None, "true joint velocities (rad/s)"),
                     "vehicle": vehicle(),
                     "momentum_map": {"type": ["array", "null"], "items": num(), "description": "momentum map measured on the vehicle facility"}
+                }),
+            ),
+        ),
+        "/contact/power" => (
+            "orbhls.ContactPower",
+            object(
+                "orbhls.ContactPower",
+                json!({
+                    "t": num(),
+                    "hls": power_side("the HLS run: the facility's true contact, the HLS's orbital state"),
+                    "reference": power_side("the reference run")
                 }),
             ),
         ),

@@ -567,6 +567,54 @@ class _Contact(TypedDict):
     momentum_gain: _Pair
     """``|J(end) - J(first contact)|`` (N s, N m s)."""
 
+class _ContactRecord(TypedDict):
+    """One contact of one run (an interval with an external wrench; gaps of at most 3
+    periods merged), in the summary's ``contacts``."""
+
+    start_s: float
+    """The first period with an external wrench (s)."""
+    duration_s: float
+    """From the first to the end of the last period with an external wrench (s)."""
+    impulse: list[float]
+    """``int F dt``, force part of the external wrench in the lab (inertial) frame, 3
+    components (N s)."""
+    impulse_norm: float
+    """Its norm (N s)."""
+    energy_exchanged: float
+    """Work of the external wrench on the robot, ``int F_e . V_e dt`` (J; negative when the
+    environment takes energy)."""
+    restitution: float | None
+    """``-v_n,out / v_n,in`` of the contact point's normal velocity relative to the
+    structure at the first and last period inside it; ``None`` for pushes."""
+    normal_velocity_in: float | None
+    """Normal velocity at the first period inside the structure (m/s, negative
+    approaching); ``None`` if it never entered."""
+    normal_velocity_out: float | None
+    """Normal velocity at the last period inside the structure (m/s)."""
+    kinetic_energy_before: float
+    """Kinetic energy of the orbital robot at the last period before the contact (J)."""
+    kinetic_energy_after: float
+    """Kinetic energy at the period that ends the contact, the 4th without a wrench (J)."""
+    actuation_work: float
+    """Work of the OBSW's actuation between these two periods (J)."""
+    energy_created: float
+    """``kinetic_energy_after - kinetic_energy_before - energy_exchanged -
+    actuation_work`` (J): zero up to integration error for the reference; for the HLS, the
+    energy the loop added."""
+    touching: bool
+    """The contact point was inside the structure."""
+    pushing: bool
+    """A scripted push acted."""
+    closed: bool
+    """``False`` when the run ended during the contact."""
+
+class _ContactFidelity(_ContactRecord):
+    """A contact of the HLS run (the facility's true wrench and motion, the HLS's orbital
+    state) with the reference run's contact of the same rank."""
+
+    reference: _ContactRecord | None
+    """``None`` if the reference had fewer contacts."""
+
 class _Tracking(TypedDict):
     q_max: float
     """Joint positions, max over joints and time (rad)."""
@@ -618,6 +666,8 @@ class _Summary(TypedDict):
     limits: _Limits
     wall_time_s: float
     """Wall time of the whole run, reference included (s)."""
+    contacts: list[_ContactFidelity]
+    """The HLS run's contacts one by one, each with the reference's of the same rank."""
     faults: NotRequired[list[_FaultRecord]]
     """Only when the safety supervisor stopped the run: its fault (the run ended after that
     period; ``steps`` counts the periods run and the time series end there)."""
@@ -830,8 +880,10 @@ class Scenario:
                 unchanged, with a note giving the time and the run.
             log: write the MCAP log of the run here, as ``orbhls run --out`` does: JSON
                 messages on ``/orbital_state``, ``/reference_state``, ``/obsw_command``,
-                ``/facility_command``, ``/measurement``, ``/contact``, ``/plant_state`` and
-                ``/tf`` (``foxglove.FrameTransforms``), one per channel per control period.
+                ``/facility_command``, ``/measurement``, ``/contact``, ``/plant_state``,
+                ``/tf`` (``foxglove.FrameTransforms``) and ``/contact/power`` (the energy
+                balance of the HLS run and of the reference), one per channel per control
+                period.
             seed: seed of every noise source (an int in [0, 2**64)); ``None``: :attr:`seed`.
 
         Returns:

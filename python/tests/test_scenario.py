@@ -2,6 +2,7 @@
 (summary, time series, determinism), a Python OBSW, and the MCAP log."""
 
 import json
+import math
 import re
 import subprocess
 import tomllib
@@ -26,6 +27,24 @@ FACILITY_METHODS = {
 PAIR = {"linear", "angular"}
 TRACKING = {"q_max", "base_position_max", "base_rotation_max", "base_twist_max"}
 CONTACT = {"first_s", "duration_s", "count", "momentum_gain"}
+# One entry of `contacts` (crates/sim/src/metrics/contacts.rs), HLS and reference alike.
+CONTACT_RECORD = {
+    "start_s",
+    "duration_s",
+    "impulse",
+    "impulse_norm",
+    "energy_exchanged",
+    "restitution",
+    "normal_velocity_in",
+    "normal_velocity_out",
+    "kinetic_energy_before",
+    "kinetic_energy_after",
+    "actuation_work",
+    "energy_created",
+    "touching",
+    "pushing",
+    "closed",
+}
 SUMMARY = {
     "scenario",
     "method",
@@ -41,6 +60,7 @@ SUMMARY = {
     "reference",
     "limits",
     "wall_time_s",
+    "contacts",
 }
 # Entries that measure the computer, not the simulation.
 TIMING_KEYS = {"timing", "wall_time_s"}
@@ -55,6 +75,7 @@ TOPICS = {
     "/contact": "orbhls.Contact",
     "/plant_state": "orbhls.PlantState",
     "/tf": "foxglove.FrameTransforms",
+    "/contact/power": "orbhls.ContactPower",
 }
 
 DURATION = 1.0  # s: the shortened Scenario 1
@@ -207,11 +228,50 @@ def test_summary_has_the_keys_of_the_cli_json(runs, short):
         assert s["timing"]["step_median_us"] > 0.0
 
 
+def check_contact_record(c):
+    assert set(c) == CONTACT_RECORD
+    assert isinstance(c["impulse"], list) and len(c["impulse"]) == 3
+    assert all(isinstance(x, float) for x in c["impulse"])
+    nullable = {"restitution", "normal_velocity_in", "normal_velocity_out"}
+    flags = {"touching", "pushing", "closed"}
+    for key in CONTACT_RECORD - nullable - flags - {"impulse"}:
+        assert isinstance(c[key], float), key
+    assert all(c[k] is None or isinstance(c[k], float) for k in nullable)
+    assert all(isinstance(c[k], bool) for k in flags)
+    assert c["impulse_norm"] == pytest.approx(math.hypot(*c["impulse"]), rel=1e-12)
+    assert c["energy_created"] == pytest.approx(
+        c["kinetic_energy_after"]
+        - c["kinetic_energy_before"]
+        - c["energy_exchanged"]
+        - c["actuation_work"],
+        abs=1e-12,
+    )
+
+
+def test_summary_lists_each_contact_with_its_reference(runs):
+    for method, r in runs.items():
+        contacts = r["summary"]["contacts"]
+        # The shortened Scenario 1 has one push, from PUSH_START to past the end of the run.
+        assert isinstance(contacts, list) and len(contacts) == 1, method
+        c = contacts[0]
+        assert set(c) == CONTACT_RECORD | {"reference"}
+        check_contact_record({k: v for k, v in c.items() if k != "reference"})
+        check_contact_record(c["reference"])
+        for side in (c, c["reference"]):
+            assert side["start_s"] == pytest.approx(PUSH_START)
+            assert side["pushing"] and not side["touching"] and not side["closed"]
+            # A push has no restitution nor a normal velocity.
+            assert side["restitution"] is None
+            assert side["normal_velocity_in"] is None and side["normal_velocity_out"] is None
+            assert side["impulse_norm"] > 0.0
+
+
 def test_summary_without_contact_has_no_first_contact(tmp_path):
     s = orbhls.Scenario.from_toml(short_lwr4(tmp_path, duration=0.2))
     summary = s.run("m1")["summary"]
     assert summary["contact"]["first_s"] is None
     assert summary["contact"]["duration_s"] == 0.0
+    assert summary["contacts"] == []
     assert summary["steps"] == 200
 
 

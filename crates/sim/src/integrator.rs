@@ -94,16 +94,21 @@ mod tests {
     use super::*;
     use orbhls_core::spatial::Vec3;
 
-    /// A free rigid body's constant-twist motion and a harmonic oscillator at once.
-    struct Test;
+    /// A free rigid body's constant-twist motion and a harmonic oscillator at once; the
+    /// integrand is the rate of the oscillator's kinetic energy, `z₁ ż₁`.
+    struct Test(f64);
     impl LieField for Test {
         fn eval(&mut self, _t: f64, _g: &Se3, z: &[f64], dz: &mut [f64]) -> Result<Motion> {
             dz[0] = z[1];
             dz[1] = -z[0];
+            self.0 = z[1] * dz[1];
             Ok(Motion::new(
                 Vec3::new(0.3, -0.1, 0.2),
                 Vec3::new(0.5, 0.4, -0.7),
             ))
+        }
+        fn integrand(&self) -> f64 {
+            self.0
         }
     }
 
@@ -112,9 +117,15 @@ mod tests {
         let mut rk = Rkmk4::new(2);
         let (mut g, mut z) = (Se3::identity(), [1.0, 0.0]);
         let h = 0.01;
+        let mut work = 0.0;
         for k in 0..100 {
-            rk.step(&mut Test, k as f64 * h, &mut g, &mut z, h).unwrap();
+            work += rk
+                .step(&mut Test(0.0), k as f64 * h, &mut g, &mut z, h)
+                .unwrap();
         }
+        // The quadrature of the stages integrates the kinetic-energy rate to ½ z₁(1)² = ½ sin² 1
+        // to the same order (observed ~1e-11).
+        assert!((work - 0.5 * 1f64.sin().powi(2)).abs() < 1e-9, "{work}");
         // RK4 global error ~ h⁴: 1e-8 at t = 1 with h = 0.01 (observed ~3e-11).
         assert!((z[0] - 1f64.cos()).abs() < 1e-9, "{}", z[0]);
         assert!((z[1] + 1f64.sin()).abs() < 1e-9, "{}", z[1]);

@@ -52,6 +52,19 @@ fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
                 m.channel.topic
             );
         }
+        if m.channel.topic == "/contact/power" {
+            for side in ["hls", "reference"] {
+                for key in [
+                    "power",
+                    "energy_exchanged",
+                    "kinetic_energy",
+                    "actuation_work",
+                    "energy_created",
+                ] {
+                    assert!(msg[side][key].is_number(), "/contact/power: {side}.{key}");
+                }
+            }
+        }
         if m.channel.topic == "/tf" {
             assert_eq!(schema["title"], "foxglove.FrameTransforms");
             let tf = msg["transforms"].as_array().unwrap();

@@ -25,6 +25,13 @@
 //!   environment nor the OBSW put in. For the reference it is zero up to the integration and
 //!   quadrature errors; for the HLS it is the energy the loop (delays, model errors, the
 //!   facility's limits) added (positive) or removed (negative).
+//!
+//! The HLS run's wrench, impulse, energy exchanged and restitution are the facility's (its true
+//! external wrench and end-effector motion), its kinetic energy and actuation work those of the
+//! HLS's orbital state. On the fixed-base facility, whose end-effector does not follow the
+//! simulated spacecraft, the energy created thus includes the work of the external force on
+//! the spacecraft's motion, which the environment never sees: small over a short impact, large
+//! over a long push.
 
 use orbhls_core::spatial::Vec3;
 use serde::Serialize;

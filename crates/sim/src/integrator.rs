@@ -14,6 +14,11 @@ use crate::error::Result;
 pub trait LieField {
     /// Writes `ż` into `dz` and returns the body twist `V` of `g`.
     fn eval(&mut self, t: f64, g: &Se3, z: &[f64], dz: &mut [f64]) -> Result<Motion>;
+    /// A scalar rate computed by the last `eval` (a power), integrated by the same stages
+    /// ([`Rkmk4::step`] returns its integral); zero unless a field defines it.
+    fn integrand(&self) -> f64 {
+        0.0
+    }
 }
 
 /// The RKMK4 stepper with its stage buffers, allocated once.
@@ -37,7 +42,8 @@ impl Rkmk4 {
         }
     }
 
-    /// Advances `(g, z)` from `t` by `h`.
+    /// Advances `(g, z)` from `t` by `h`; returns the integral over the step of the field's
+    /// [`LieField::integrand`] by the method's quadrature `h/6 (k₁ + 2k₂ + 2k₃ + k₄)`.
     pub fn step<F: LieField>(
         &mut self,
         field: &mut F,
@@ -45,13 +51,15 @@ impl Rkmk4 {
         g: &mut Se3,
         z: &mut [f64],
         h: f64,
-    ) -> Result<()> {
+    ) -> Result<f64> {
         let (mut xi, mut gs) = (Motion::zero(), *g);
+        let mut integral = 0.0;
         let mut sum_xi = Motion::zero();
         self.zs.copy_from_slice(z);
         self.sum.fill(0.0);
         for stage in 0..4 {
             let v = field.eval(t + NODES[stage] * h, &gs, &self.zs, &mut self.kz)?;
+            integral += WEIGHTS[stage] * field.integrand();
             let kxi = dexp_inv(&xi, &v);
             sum_xi += kxi * WEIGHTS[stage];
             for (s, k) in self.sum.iter_mut().zip(&self.kz) {
@@ -70,7 +78,7 @@ impl Rkmk4 {
         for (z0, s) in z.iter_mut().zip(&self.sum) {
             *z0 += h / 6.0 * s;
         }
-        Ok(())
+        Ok(h / 6.0 * integral)
     }
 }
 
@@ -86,16 +94,21 @@ mod tests {
     use super::*;
     use orbhls_core::spatial::Vec3;
 
-    /// A free rigid body's constant-twist motion and a harmonic oscillator at once.
-    struct Test;
+    /// A free rigid body's constant-twist motion and a harmonic oscillator at once; the
+    /// integrand is the rate of the oscillator's kinetic energy, `z₁ ż₁`.
+    struct Test(f64);
     impl LieField for Test {
         fn eval(&mut self, _t: f64, _g: &Se3, z: &[f64], dz: &mut [f64]) -> Result<Motion> {
             dz[0] = z[1];
             dz[1] = -z[0];
+            self.0 = z[1] * dz[1];
             Ok(Motion::new(
                 Vec3::new(0.3, -0.1, 0.2),
                 Vec3::new(0.5, 0.4, -0.7),
             ))
+        }
+        fn integrand(&self) -> f64 {
+            self.0
         }
     }
 
@@ -104,9 +117,15 @@ mod tests {
         let mut rk = Rkmk4::new(2);
         let (mut g, mut z) = (Se3::identity(), [1.0, 0.0]);
         let h = 0.01;
+        let mut work = 0.0;
         for k in 0..100 {
-            rk.step(&mut Test, k as f64 * h, &mut g, &mut z, h).unwrap();
+            work += rk
+                .step(&mut Test(0.0), k as f64 * h, &mut g, &mut z, h)
+                .unwrap();
         }
+        // The quadrature of the stages integrates the kinetic-energy rate to ½ z₁(1)² = ½ sin² 1
+        // to the same order (observed ~1e-11).
+        assert!((work - 0.5 * 1f64.sin().powi(2)).abs() < 1e-9, "{work}");
         // RK4 global error ~ h⁴: 1e-8 at t = 1 with h = 0.01 (observed ~3e-11).
         assert!((z[0] - 1f64.cos()).abs() < 1e-9, "{}", z[0]);
         assert!((z[1] + 1f64.sin()).abs() < 1e-9, "{}", z[1]);

@@ -9,10 +9,11 @@
 //! - [`sensors`]: encoders, velocity estimation, the F/T sensor, the vehicle's twist estimate
 //!   and delays, all seeded;
 //! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
+//! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
-//!   [`energy`]: the passivity observer over a run; [`log`]: MCAP logs.
+//!   [`passivity`]: the passivity observer over a run; [`log`]: MCAP logs.
 //!
 //! Conventions are the core's: twists `[v; ω]` linear first, wrenches `[f; n]` force first,
 //! body frames. The lab frame of a vehicle facility is the inertial frame of the orbital robot;
@@ -29,6 +30,7 @@ pub mod integrator;
 pub mod log;
 pub mod metrics;
 pub mod obsw;
+pub mod passivity;
 pub mod plant;
 pub mod reference;
 pub mod run;

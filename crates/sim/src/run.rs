@@ -24,12 +24,12 @@ use orbhls_core::safety::Supervisor;
 use orbhls_core::{Force, OrbitalRobot};
 
 use crate::contact::Environment;
-use crate::passivity::PassivityTrack;
 use crate::energy::{kinetic_energy, EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
+use crate::passivity::PassivityTrack;
 use crate::plant::{Actuation, Plant};
 use crate::reference::Reference;
 use crate::scenario::config::{FaultInjection, FaultKind};

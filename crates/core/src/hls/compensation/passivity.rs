@@ -6,9 +6,11 @@
 //! energy of the Lagrange-Poincaré form), `Ṫ = τ̂·q̇ + F̂_b·V_b + F_e·V_e`. The loop that
 //! reproduces it on the facility (delays, filters, the discrete maps) may create energy. The
 //! observer sums the work at the ports and subtracts the stored energy:
-//! `W_k = Σ_j [τ̂_j·(q_{j+1} − q_j) + F̂_b,j·½(V_b,j + V_b,j+1) h_j + ½(P_e,j + P_e,j+1) h_j] − (T_k − T_0)`,
-//! with `P_e = F_e·V_e = (J_bᵀF_e)·μ + (J_gᵀF_e)·q̇`: the energy the loop has dissipated, negative
-//! when it created some. The controller adds the joint damping `τ_d = −β Λ_q q̇` with
+//! `W_k = Σ_j [(τ̂_j + ½(τ_e,j + τ_e,j+1))·(q_{j+1} − q_j) + F̂_b,j·½(V_b,j + V_b,j+1) h_j
+//! + ½(P_μ,j + P_μ,j+1) h_j] − (T_k − T_0)`, from `F_e·V_e = (J_bᵀF_e)·μ + (J_gᵀF_e)·q̇` with
+//! `τ_e = J_gᵀ F_e` and `P_μ = (J_bᵀF_e)·μ`: the energy the loop has dissipated, negative when it
+//! created some. The joint work is taken on the measured displacements, so that the filtered
+//! velocities enter only the stored energy, whose errors do not accumulate. The controller adds the joint damping `τ_d = −β Λ_q q̇` with
 //! `β = −(W_k + E_pending) / (q̇ᵀ Λ_q q̇ h)`, at most `β_max` and `1/h`, which dissipates exactly
 //! the created energy not yet dissipated, never more (`E_pending`: what it dissipated in the
 //! last periods of the loop delay, not yet visible in the measurements). Its effect on the
@@ -64,6 +66,7 @@ struct Previous {
     f_b_hat: Force,
     v_b: Motion,
     p_e: f64,
+    jgt_fe: DVector<f64>,
     port_wrench: Force,
     delta: Motion,
     kinetic_energy: f64,
@@ -82,6 +85,7 @@ pub struct Passivity {
     pending: Vec<f64>,
     head: usize,
     next: Next,
+    jgt_fe: DVector<f64>,
     qdd: DVector<f64>,
 }
 
@@ -111,6 +115,7 @@ impl Passivity {
                 f_b_hat: Force::zero(),
                 v_b: Motion::zero(),
                 p_e: 0.0,
+                jgt_fe: DVector::zeros(n),
                 port_wrench: Force::zero(),
                 delta: Motion::zero(),
                 kinetic_energy: 0.0,
@@ -120,6 +125,7 @@ impl Passivity {
             pending: vec![0.0; pending_periods],
             head: 0,
             next: Next::default(),
+            jgt_fe: DVector::zeros(n),
             qdd: DVector::zeros(n),
         }
     }
@@ -163,13 +169,16 @@ impl Passivity {
             two_t_q += s * qd[i];
         }
         let t = 0.5 * mu.dot(&(lp.m_b() * mu)) + 0.5 * two_t_q;
-        let p_e = lp.jt_fe_b().to_vec6().dot(&mu) + dot(lp.jgt_fe().as_slice(), qd);
+        // The external wrench's power on the locked velocity; its work on the joints is taken
+        // on their displacement, as the OBSW torques' is.
+        let p_e = lp.jt_fe_b().to_vec6().dot(&mu);
+        let jgt_fe = lp.jgt_fe().as_slice();
         let mut next = self.state;
         if self.prev.valid {
             let p = &self.prev;
             let mut work = 0.0;
             for i in 0..n {
-                work += p.tau_hat[i] * (q[i] - p.q[i]);
+                work += (p.tau_hat[i] + 0.5 * (p.jgt_fe[i] + jgt_fe[i])) * (q[i] - p.q[i]);
             }
             work += ((p.v_b + v_b) * (0.5 * p.dt)).dot(&p.f_b_hat);
             work += 0.5 * (p.p_e + p_e) * p.dt;
@@ -201,6 +210,7 @@ impl Passivity {
         };
         for i in 0..n {
             self.qdd[i] = lp.qdd()[i] - beta * qd[i];
+            self.jgt_fe[i] = jgt_fe[i];
         }
         self.qdd.as_slice()
     }
@@ -248,6 +258,7 @@ impl Passivity {
         self.prev.f_b_hat = c.f_b_hat;
         self.prev.v_b = self.next.v_b;
         self.prev.p_e = self.next.p_e;
+        self.prev.jgt_fe.copy_from(&self.jgt_fe);
         self.prev.port_wrench = self.next.port_wrench;
         self.prev.delta = self.next.delta;
         self.prev.kinetic_energy = self.state.kinetic_energy;
@@ -268,9 +279,4 @@ impl Passivity {
     pub fn vdot_b(&self) -> Motion {
         self.next.vdot_b
     }
-}
-
-/// `Σ xᵢ yᵢ` of two slices.
-fn dot(x: &[f64], y: &[f64]) -> f64 {
-    x.iter().zip(y).map(|(a, b)| a * b).sum()
 }

@@ -13,7 +13,7 @@ use std::process::Command;
 
 use common::{asset, scenario_path, temp_path};
 use orbhls_core::algorithms::generalized_gravity;
-use orbhls_core::hls::Method;
+use orbhls_core::hls::{Compensation, Method};
 use orbhls_core::safety::DEFAULT_DAMPING;
 use orbhls_core::spatial::log_so3;
 use orbhls_core::{Data, Force, Motion, Se3};
@@ -736,13 +736,17 @@ fn class_momentum_map_jump_on_the_wrench_vehicle() {
 /// The fault's value is the rate M3 commands: the same run with the default rate limits.
 fn setpoint_rate(axis: usize, value: f64, quantity: &str) {
     let f = inject(FaultKind::WrenchSpike, 0.1, 0, axis, value);
+    // Without the set-point lead of the prediction, whose `½ d² V̇_b` would move the spike's
+    // set-point one period earlier: the spike reaches the set-points through the integration.
     let tight = |c: &mut ScenarioConfig| {
         c.safety.vehicle_setpoint_rate_limit = 0.002;
         c.safety.vehicle_setpoint_angular_rate_limit = 0.002;
+        c.hls.compensation = Compensation::None;
     };
     let s = class_scenario(VEHICLE, 0.15, tight, f);
     let (got, _) = faulted_run_at(&s, Method::M3, &format!("setpoint-{axis}"), quantity, 101);
-    let loose = class_scenario(VEHICLE, 0.15, |_| {}, f);
+    let uncompensated = |c: &mut ScenarioConfig| c.hls.compensation = Compensation::None;
+    let loose = class_scenario(VEHICLE, 0.15, uncompensated, f);
     let free = run_recorded(&loose, Method::M3, &format!("setpoint-free-{axis}"));
     assert!(free.summary.faults.is_empty(), "{:?}", free.summary.faults);
     let (a, b) = (&free.periods[100], &free.periods[101]);

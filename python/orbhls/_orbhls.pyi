@@ -259,6 +259,29 @@ class _OrbitalState(TypedDict):
     """Joint velocities (rad/s), shape (nq,)."""
 
 @disjoint_base
+_Compensation = Literal["none", "prediction", "passivity", "both"]
+
+class _Passivity(TypedDict):
+    observed: float
+    """The energy the loop has dissipated since the reset (J); negative when it created."""
+    kinetic_energy: float
+    """The orbital robot's kinetic energy (J)."""
+    port_work: float
+    """The work of the OBSW and the external wrench since the reset (J)."""
+    damping: float
+    """The joint damping of this period (1/s)."""
+    dissipation: float
+    """The energy the damping dissipates in this period (J)."""
+    dissipated: float
+    """Everything the damping has dissipated (J)."""
+    port_observed: float
+    """M3: the energy the port between the simulated spacecraft and the vehicle has
+    dissipated (J); negative when the vehicle's lag created energy."""
+    port_damping: float
+    """M3: the damping of the locked momentum in this period (1/s)."""
+    port_dissipated: float
+    """M3: everything the locked-momentum damping has dissipated (J)."""
+
 class Hls:
     """Base class of the HLS modalities; not constructible itself.
 
@@ -347,6 +370,9 @@ class Hls:
         """True when the facility is a vehicle (M2, M3, P1 on a vehicle): ``observe`` and
         ``step`` then need ``vehicle_pose`` and ``vehicle_twist``."""
     @property
+    def passivity(self) -> _Passivity | None:
+        """The passivity observer of the last step (M1, M3; ``None`` for the others)."""
+    @property
     def base_pose(self) -> _Matrix:
         """Spacecraft pose ``g_b`` (4x4, inertial frame) of the latest observation (``reset``,
         ``observe`` or the observation made by ``step``, i.e. before its advance)."""
@@ -376,10 +402,25 @@ class M1(Hls):
         ogfm: the facility arm, a fixed-base model with the same joints.
         ee_frame: the frame of the F/T sensor (where ``f_e`` acts), in both models.
         limit_tolerance: how far (rad or m) a measured ``q`` may lie outside its limits.
+        compensation: the delay compensation: ``"none"``, ``"prediction"`` (the measured
+            joints propagated over ``loop_delay`` with the accelerations the HLS commanded),
+            ``"passivity"`` (the energy observer and a joint damping that dissipates exactly
+            the energy the loop created) or ``"both"``.
+        loop_delay: the known loop delay in control periods (measurement and command delays
+            together), an integer >= 0.
+        max_damping: the passivity controller's largest damping (1/s), finite and >= 0.
     """
 
     def __new__(
-        cls, orbital: Model, ogfm: Model, ee_frame: str, *, limit_tolerance: float = 0.02
+        cls,
+        orbital: Model,
+        ogfm: Model,
+        ee_frame: str,
+        *,
+        limit_tolerance: float = 0.02,
+        compensation: _Compensation = "none",
+        loop_delay: int = 1,
+        max_damping: float = 200.0,
     ) -> M1: ...
     def step(
         self,
@@ -446,10 +487,28 @@ class M3(Hls):
         vm: the vehicle-manipulator, a floating-base model whose root is the vehicle flange.
         ee_frame: the frame of the F/T sensor, in both models.
         limit_tolerance: how far (rad or m) a measured ``q`` may lie outside its limits.
+        compensation: the delay compensation: ``"none"``, ``"prediction"`` (the measured
+            joints propagated over ``loop_delay`` with the accelerations the HLS commanded),
+            ``"passivity"`` (the energy observer and a joint damping that dissipates exactly
+            the energy the loop created) or ``"both"``.
+        loop_delay: the known loop delay in control periods (measurement and command delays
+            together), an integer >= 0.
+        max_damping: the passivity controller's largest damping (1/s), finite and >= 0.
+        vehicle_delay: the vehicle's known set-point delay (s, finite and >= 0): under
+            prediction the set-points are sent that far ahead.
     """
 
     def __new__(
-        cls, orbital: Model, vm: Model, ee_frame: str, *, limit_tolerance: float = 0.02
+        cls,
+        orbital: Model,
+        vm: Model,
+        ee_frame: str,
+        *,
+        limit_tolerance: float = 0.02,
+        compensation: _Compensation = "none",
+        loop_delay: int = 1,
+        max_damping: float = 200.0,
+        vehicle_delay: float = 0.0,
     ) -> M3: ...
     def step(
         self,
@@ -671,6 +730,28 @@ class _Summary(TypedDict):
     faults: NotRequired[list[_FaultRecord]]
     """Only when the safety supervisor stopped the run: its fault (the run ended after that
     period; ``steps`` counts the periods run and the time series end there)."""
+    compensation: _Compensation
+    """The HLS's delay compensation."""
+    passivity: NotRequired[_PassivitySummary]
+    """M1, M3: the HLS's passivity observer over the run."""
+
+class _PassivitySummary(TypedDict):
+    observed_min: float
+    """The lowest observed energy (J): minus the most energy the loop had created and not
+    dissipated at any period."""
+    observed_end: float
+    """The observed energy at the end (J)."""
+    dissipated: float
+    """What the controller dissipated (J)."""
+    damping_max: float
+    """Its largest damping (1/s)."""
+    damped_periods: int
+    """Periods with a non-zero damping."""
+    port_observed_min: float
+    """M3: the lowest energy observed at the port between the simulated spacecraft and the
+    vehicle (J)."""
+    port_dissipated: float
+    """M3: what the locked-momentum damping dissipated (J)."""
 
 class _FaultRecord(TypedDict):
     """A fault of the safety supervisor in a run's summary."""

@@ -249,6 +249,39 @@ def _delays(m):
     return PARTLY if pos and pos[-1] > pos[0] else NOT_REPRODUCED
 
 
+def _open_measured(m):
+    D, done, j, g = m["delays"], m["completed"], m["joint"], m["gain"]
+    ratio = j.get(5, math.nan) / j.get(1, math.nan) if 1 in j else math.nan
+    gmax = max((abs(v) for d, v in g.items() if d <= 5), default=math.nan)
+    both = [v for k, v in m["stiff"].items() if k.endswith("/both")]
+    none = [v for k, v in m["stiff"].items() if k.endswith("/none")]
+    e_both = max((abs(v["restitution"] / v["reference"] - 1) for v in both), default=math.nan)
+    c_both = max((v["created"] for v in both), default=math.nan)
+    c_none = max((v["created"] for v in none), default=math.nan)
+    sp = m["setpoint_delays"]
+    return (
+        f"compensated M1 completes at {len(done)} of {len(D)} loop delays ({D[0]}–{D[-1]} ms); joint error at 5 ms "
+        f"{ratio:.2f} × the 1 ms value; contact momentum within {fmt(gmax)} of the reference up to 5 ms; stiff client "
+        f"({sp[0]}–{sp[-1]} ms set-point delay): restitution within {fmt(e_both)} of the reference, port energy "
+        f"created ≤ {fmt(c_both)} of the contact energy (uncompensated: up to {fmt(c_none)})"
+    )
+
+
+def _open(m):
+    D, done, j, g = m["delays"], m["completed"], m["joint"], m["gain"]
+    both = [v for k, v in m["stiff"].items() if k.endswith("/both")]
+    checks = [
+        len(done) == len(D),
+        1 in j and 5 in j and j[5] <= 2 * j[1],
+        all(abs(v) <= 0.02 for d, v in g.items() if d <= 5),
+        bool(both) and all(abs(v["restitution"] / v["reference"] - 1) <= 0.1 for v in both),
+        bool(both) and all(v["created"] <= 0.01 for v in both),
+    ]
+    if all(checks):
+        return REPRODUCED
+    return PARTLY if checks[0] else NOT_REPRODUCED
+
+
 def _filter_measured(m):
     d, c = m["drift"], m["cutoffs"]
     return f"P1 drift before contact on the fixed base from {fmt(d[0])} N s at {c[0]:g} Hz to {fmt(d[-1])} N s at {c[-1]:g} Hz"
@@ -369,6 +402,15 @@ CLAIMS: tuple[Claim, ...] = (
         _delays_measured,
         _delays,
         "the fixed-base facility closes the OBSW's joint loop through the real arm, and its fastest mode (the oscillation reported in Sec. 5) loses its margin with one more period of delay; on the admittance vehicle the delays only shift the momentum exchanged in the contact by about a per cent",
+    ),
+    Claim(
+        "open_problem",
+        "Open problem: an HLS that stays stable and faithful with the facility's delays in the force loop and in contact (orbhls's delay compensation)",
+        "Sec. VI-C",
+        "named as future work",
+        _open_measured,
+        _open,
+        "the predictor replays the accelerations the HLS commanded over the known loop delay, and M3 sends its set-points ahead by the vehicle's; the passivity observer at the port to the vehicle dissipates what the lag still creates (the rule: every loop delay completes, the joint error at 5 ms at most twice that at 1 ms, the contact momentum within 2 % up to 5 ms, the stiff client's restitution within 10 % and its created energy within 1 %)",
     ),
     Claim(
         "p1_filter",

@@ -15,6 +15,9 @@ from .runs import Result, Run, Settings, loop_delay
 
 FIXED = "scenario1_lwr4"
 VEHICLE = "scenario1_vehicle"
+STIFF = "stiff_client_vehicle"
+IMPACT = "impact_fixed"
+IMPACT_DELAYS = (1, 2, 5, 10)
 
 
 def runs(st: Settings) -> list[Run]:
@@ -36,6 +39,60 @@ def runs(st: Settings) -> list[Run]:
                     VEHICLE,
                     m,
                     {"duration": st.d_sweep_vehicle, "sensors": loop_delay(d)},
+                )
+            )
+    none = {"hls": {"compensation": "none"}}
+    for d in st.delays:
+        out.append(
+            Run(
+                f"sw_fixed_cmd{d}_m1_none",
+                FIXED,
+                "m1",
+                {"duration": st.d_sweep_fixed, "sensors": loop_delay(d), **none},
+            )
+        )
+        out.append(
+            Run(
+                f"sw_veh_cmd{d}_m3_none",
+                VEHICLE,
+                "m3",
+                {"duration": st.d_sweep_vehicle, "sensors": loop_delay(d), **none},
+            )
+        )
+    for d in st.setpoint_delays:
+        out.append(
+            Run(
+                f"sw_veh_sp{d}_m3_none",
+                VEHICLE,
+                "m3",
+                {
+                    "duration": st.d_sweep_vehicle,
+                    "facility": {"vehicle": {"delay_cycles": d // 4}},
+                    **none,
+                },
+            )
+        )
+    for d in st.setpoint_delays:
+        for comp in ("none", "both"):
+            out.append(
+                Run(
+                    f"stiff_sp{d}_{comp}",
+                    STIFF,
+                    "m3",
+                    {
+                        "facility": {"vehicle": {"delay_cycles": d // 4}},
+                        "hls": {"compensation": comp},
+                    },
+                )
+            )
+    for d in IMPACT_DELAYS:
+        for comp in ("none", "both"):
+            out.append(
+                Run(
+                    f"impact_d{d}_{comp}",
+                    IMPACT,
+                    "m1",
+                    {"sensors": loop_delay(d), "hls": {"compensation": comp}},
                 )
             )
     for d in st.setpoint_delays:
@@ -115,10 +172,13 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
         )
     lines = [
         ("fixed base, loop delay: M1", "sw_fixed_cmd{}_m1", D, "tab:blue", "o-"),
+        ("fixed base, loop delay: M1 uncompensated", "sw_fixed_cmd{}_m1_none", D, "tab:cyan", "o:"),
         ("fixed base, loop delay: P1", "sw_fixed_cmd{}_p1", D, "tab:blue", "s--"),
         ("vehicle, loop delay: M3", "sw_veh_cmd{}_m3", D, "tab:red", "o-"),
+        ("vehicle, loop delay: M3 uncompensated", "sw_veh_cmd{}_m3_none", D, "tab:pink", "o:"),
         ("vehicle, loop delay: P1", "sw_veh_cmd{}_p1", D, "tab:red", "s--"),
         ("vehicle, set-point delay: M3", "sw_veh_sp{}_m3", SP, "tab:green", "o-"),
+        ("vehicle, set-point delay: M3 uncompensated", "sw_veh_sp{}_m3_none", SP, "tab:olive", "o:"),
         ("vehicle, set-point delay: P1", "sw_veh_sp{}_p1", SP, "tab:green", "s--"),
     ]
 
@@ -131,11 +191,12 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
                 xs, [get(t, f) for t in tags], style, color=c, label=lab
             )
             bad = [x for x, t in zip(xs, tags, strict=True) if not res[t].ok]
+            marker = "x" if style.startswith("o") else "+"
             if bad:
                 ax.plot(
                     bad,
                     [0.95] * len(bad),
-                    "x" if style.startswith("o") else "+",
+                    marker,
                     color=c,
                     ms=11,
                     mew=2,
@@ -143,7 +204,7 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
                     label=f"{lab.split(': ')[-1]}: run stopped (safety supervisor)",
                 )
 
-    fixed = ("fixed base, loop delay: M1", "fixed base, loop delay: P1")
+    fixed = tuple(x[0] for x in lines if x[0].startswith("fixed"))
     vehicle = tuple(x[0] for x in lines if x[0] not in fixed)
     fig, axes = plt.subplots(2, 3, figsize=(17, 9.5))
     draw(axes[0, 0], position_error, skip=vehicle)
@@ -193,8 +254,16 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
         [
             "| run | " + " | ".join(f"{d} ms" for d in D) + " |\n|---|" + "---|" * len(D),
             sweep_row("fixed base M1, loop delay", [res[f"sw_fixed_cmd{d}_m1"] for d in D], fns),
+            sweep_row(
+                "fixed base M1 uncompensated",
+                [res[f"sw_fixed_cmd{d}_m1_none"] for d in D],
+                fns,
+            ),
             sweep_row("fixed base P1, loop delay", [res[f"sw_fixed_cmd{d}_p1"] for d in D], fns),
             sweep_row("vehicle M3, loop delay", [res[f"sw_veh_cmd{d}_m3"] for d in D], fns),
+            sweep_row(
+                "vehicle M3 uncompensated", [res[f"sw_veh_cmd{d}_m3_none"] for d in D], fns
+            ),
             sweep_row("vehicle P1, loop delay", [res[f"sw_veh_cmd{d}_p1"] for d in D], fns),
         ]
     )
@@ -202,6 +271,11 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
         [
             "| run | " + " | ".join(f"{d} ms" for d in SP) + " |\n|---|" + "---|" * len(SP),
             sweep_row("vehicle M3, set-point delay", [res[f"sw_veh_sp{d}_m3"] for d in SP], fns),
+            sweep_row(
+                "vehicle M3 uncompensated",
+                [res[f"sw_veh_sp{d}_m3_none"] for d in SP],
+                fns,
+            ),
             sweep_row("vehicle P1, set-point delay", [res[f"sw_veh_sp{d}_p1"] for d in SP], fns),
         ]
     )
@@ -227,23 +301,118 @@ supervisor ended the run. Δ𝒥 is the momentum gained after the first contact,
 
 {tab_sp}{fail_txt}
 """
-    ok_m1 = [d for d in D if res[f"sw_fixed_cmd{d}_m1"].ok]
-    stopped = {m: [d for d in D if not res[f"sw_fixed_cmd{d}_{m}"].ok] for m in ("m1", "p1")}
+    # The paper's method as it is: the uncompensated runs.
+    tag = {"m1": "sw_fixed_cmd{}_m1_none", "p1": "sw_fixed_cmd{}_p1"}
+    ok_m1 = [d for d in D if res[tag["m1"].format(d)].ok]
+    stopped = {m: [d for d in D if not res[tag[m].format(d)].ok] for m in ("m1", "p1")}
     faults = [
-        r.summary["faults"][0] for d in stopped["m1"] if (r := res[f"sw_fixed_cmd{d}_m1"]).stopped
+        r.summary["faults"][0] for d in stopped["m1"] if (r := res[tag["m1"].format(d)]).stopped
     ]
     # The stop times as the table gives them (ms).
     stop_times = [float(f"{f['t']:.3f}") for f in faults]
+    comp_text, compensated = compensation(st, res)
+    text += comp_text
     measured = {
         "delays": dict(
             delays=list(D),
             setpoint_delays=list(SP),
-            m1_position={d: get(f"sw_fixed_cmd{d}_m1", position_error) for d in ok_m1},
+            m1_position={d: get(tag["m1"].format(d), position_error) for d in ok_m1},
             stopped=stopped,
             stop_time_max=max(stop_times, default=math.nan),
             stop_quantities=sorted({f["quantity"] for f in faults}),
-            m3_gain_loop=[get(f"sw_veh_cmd{d}_m3", gain_error) for d in D],
-            m3_gain_setpoint=[get(f"sw_veh_sp{d}_m3", gain_error) for d in SP],
-        )
+            m3_gain_loop=[get(f"sw_veh_cmd{d}_m3_none", gain_error) for d in D],
+            m3_gain_setpoint=[get(f"sw_veh_sp{d}_m3_none", gain_error) for d in SP],
+        ),
+        "open_problem": compensated,
     }
     return Section(text, measured)
+
+
+def first_contact(r: Result) -> dict | None:
+    cs = (r.summary or {}).get("contacts") or []
+    return cs[0] if cs else None
+
+
+def compensation(st: Settings, res: dict[str, Result]) -> tuple[str, dict]:
+    """The delay compensation on and off: scenario 1's sweeps, the stiff client with the
+    vehicle's set-point delays and the impact-like push with loop delays."""
+    D, SP = st.delays, st.setpoint_delays
+    fixed = {d: res[f"sw_fixed_cmd{d}_m1"] for d in D if d >= 1}
+    joint = {d: joint_error(r.summary) for d, r in fixed.items() if r.ok}
+    gain = {d: gain_error(r.summary) for d, r in fixed.items() if r.ok}
+    rows, stiff = [], {}
+    for d in SP:
+        cells = []
+        for comp in ("none", "both"):
+            r = res[f"stiff_sp{d}_{comp}"]
+            c = first_contact(r) if r.ok else None
+            if c is None or c["reference"] is None:
+                cells.append("stopped" if not r.ok else "no contact")
+                continue
+            e, e_ref = c["restitution"], c["reference"]["restitution"]
+            energy = abs(c["reference"]["energy_exchanged"])
+            created = max(0.0, -r.summary["passivity"]["port_observed_min"])
+            stiff[(d, comp)] = dict(
+                restitution=e, reference=e_ref, created=created / energy, ok=r.ok
+            )
+            cells.append(f"{e:.3f} / {e_ref:.3f} / {fmt(created / energy)}")
+        rows.append(f"| {d} ms | " + " | ".join(cells) + " |")
+    impact_rows, impact = [], {}
+    for d in IMPACT_DELAYS:
+        cells = []
+        for comp in ("none", "both"):
+            r = res[f"impact_d{d}_{comp}"]
+            c = first_contact(r) if r.ok else None
+            if c is None or c["reference"] is None:
+                cells.append("stopped")
+                impact[(d, comp)] = math.nan
+                continue
+            rel = (c["impulse_norm"] - c["reference"]["impulse_norm"]) / c["reference"][
+                "impulse_norm"
+            ]
+            g = gain_error(r.summary)
+            impact[(d, comp)] = g
+            cells.append(f"{fmt(rel)} / {fmt(g)}")
+        impact_rows.append(f"| {d} ms | " + " | ".join(cells) + " |")
+    nl = "\n"
+    text = f"""
+### Delay compensation on and off
+
+Every run above uses the scenarios' default compensation, `[hls] compensation = "both"`: the
+predictor over the known loop delay (`sensors.measurement_delay + command_delay`) with M3's
+set-points sent ahead by the vehicle's set-point delay, and the passivity observer and
+controller (`docs/method.md` § Delay compensation); the rows "uncompensated" are the same runs with
+`compensation = "none"`, the paper's method as it is. With compensation, the fixed base under
+M1 completes at every loop delay from 1 to {max(D)} ms; its joint error against the reference
+is {fmt(joint.get(1, math.nan))} rad at 1 ms, {fmt(joint.get(5, math.nan))} rad at 5 ms and
+{fmt(joint.get(10, math.nan))} rad at 10 ms, and the momentum gained in contact is within
+{fmt(max((abs(gain[d]) for d in gain if d <= 5), default=math.nan))} of the reference's up to
+5 ms.
+
+The stiff client (`stiff_client_vehicle.toml`: 10⁵ N/m, 20 N s/m, hit at about 0.1 m/s under
+M3) with the vehicle's set-point delay; cells: restitution of the first bounce, HLS / reference
+/ the energy the port between the simulated spacecraft and the vehicle created and left
+undissipated at its worst, as a fraction of the energy the reference's first bounce exchanged
+(`passivity.port_observed_min` of the summary):
+
+| set-point delay | uncompensated | compensated |
+|---|---|---|
+{nl.join(rows)}
+
+The impact-like push on the fixed base (`impact_fixed.toml`: a 30 ms half-sine of 40 N at the
+flange) under M1 with loop delays; cells: signed relative error of the push's impulse on the
+facility against the reference / of the momentum gained (linear):
+
+| loop delay | uncompensated | compensated |
+|---|---|---|
+{nl.join(impact_rows)}
+"""
+    measured = dict(
+        delays=[d for d in D if d >= 1],
+        completed=[d for d, r in fixed.items() if r.ok],
+        joint=joint,
+        gain=gain,
+        stiff={f"{d}/{c}": v for (d, c), v in stiff.items()},
+        setpoint_delays=list(SP),
+    )
+    return text, measured

@@ -1,20 +1,24 @@
 //! Free-floating joint-space PD along a quintic between two configurations.
 
+use nalgebra::{DMatrix, DVector};
 use orbhls_core::hls::OrbitalState;
 use orbhls_core::Force;
 
 use crate::obsw::{quintic, Obsw, ObswOutput, Shaping};
 
 /// Joint PD `τ̂ = K_p (q_d − q) + K_d (q̇_d − q̇)`, `F̂_b = 0`, with `q_d` the quintic from
-/// `q_start` to `q_goal` over `[t_start, t_start + duration]`.
+/// `q_start` to `q_goal` over `[t_start, t_start + duration]` and `K_p`, `K_d` gain matrices
+/// (per-joint gains are the diagonal case).
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointPd {
     q_start: Vec<f64>,
     q_goal: Vec<f64>,
     t_start: f64,
     duration: f64,
-    kp: Vec<f64>,
-    kd: Vec<f64>,
+    kp: DMatrix<f64>,
+    kd: DMatrix<f64>,
+    e: DVector<f64>,
+    ed: DVector<f64>,
 }
 
 impl JointPd {
@@ -27,6 +31,27 @@ impl JointPd {
         kp: Vec<f64>,
         kd: Vec<f64>,
     ) -> Self {
+        let (kp, kd) = (DVector::from_vec(kp), DVector::from_vec(kd));
+        Self::with_matrices(
+            q_start,
+            q_goal,
+            t_start,
+            duration,
+            DMatrix::from_diagonal(&kp),
+            DMatrix::from_diagonal(&kd),
+        )
+    }
+
+    /// A PD with gain matrices `K_p`, `K_d` (`n × n`).
+    pub fn with_matrices(
+        q_start: &[f64],
+        q_goal: &[f64],
+        t_start: f64,
+        duration: f64,
+        kp: DMatrix<f64>,
+        kd: DMatrix<f64>,
+    ) -> Self {
+        let n = q_start.len();
         Self {
             q_start: q_start.to_vec(),
             q_goal: q_goal.to_vec(),
@@ -34,6 +59,8 @@ impl JointPd {
             duration,
             kp,
             kd,
+            e: DVector::zeros(n),
+            ed: DVector::zeros(n),
         }
     }
 
@@ -47,9 +74,25 @@ impl JointPd {
         )
     }
 
-    /// The proportional gains.
-    pub fn kp(&self) -> &[f64] {
+    /// Gain matrices `K_p = ω² Λ_q`, `K_d = 2ζω Λ_q` from the full reduced inertia: the free
+    /// orbital arm's closed loop `q̈ = Λ_q⁻¹ (K_p e + K_d ė)` is then `ë + 2ζω ė + ω² e = 0`
+    /// in every direction (at the configuration of `Λ_q`).
+    pub fn shaped_gain_matrices(
+        lambda_q: &DMatrix<f64>,
+        shaping: &Shaping,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (k, d) = shaping.gains();
+        (lambda_q * k, lambda_q * d)
+    }
+
+    /// The proportional gain matrix `K_p`.
+    pub fn kp(&self) -> &DMatrix<f64> {
         &self.kp
+    }
+
+    /// The derivative gain matrix `K_d`.
+    pub fn kd(&self) -> &DMatrix<f64> {
+        &self.kd
     }
 }
 
@@ -65,10 +108,19 @@ impl Obsw for JointPd {
         out: &mut ObswOutput,
     ) -> orbhls_core::Result<()> {
         let (sc, ds) = quintic(t, self.t_start, self.duration);
-        for i in 0..self.kp.len() {
+        let n = self.q_start.len();
+        for i in 0..n {
             let dq = self.q_goal[i] - self.q_start[i];
             let (qd_des, v_des) = (self.q_start[i] + sc * dq, ds * dq);
-            out.tau_hat[i] = self.kp[i] * (qd_des - s.q[i]) + self.kd[i] * (v_des - s.qd[i]);
+            self.e[i] = qd_des - s.q[i];
+            self.ed[i] = v_des - s.qd[i];
+        }
+        for i in 0..n {
+            let mut tau = 0.0;
+            for j in 0..n {
+                tau += self.kp[(i, j)] * self.e[j] + self.kd[(i, j)] * self.ed[j];
+            }
+            out.tau_hat[i] = tau;
         }
         out.f_b_hat = Force::zero();
         Ok(())

@@ -6,8 +6,9 @@
 //! LWR-4's distal inertias (joint 6 sees about 7e-5 kg m²):
 //!
 //! - [`JointPd`]: free-floating joint-space PD along a quintic between two configurations,
-//!   per-joint gains `k_p,i = ω² Λ_q,ii`, `k_d,i = 2ζω Λ_q,ii` from the reduced inertia at the
-//!   start (paper Sec. VI-A, Scenario 1);
+//!   gain matrices `K_p = ω² Λ_q`, `K_d = 2ζω Λ_q` from the reduced inertia at the start, so
+//!   that every mode of the free arm has the bandwidth `ω` (or, `obsw.gains = "diagonal"`,
+//!   per-joint gains from the diagonal `Λ_q,ii` alone) (paper Sec. VI-A, Scenario 1);
 //! - [`CartesianPd`]: free-floating Cartesian PD through the generalized Jacobian,
 //!   `τ̂ = J_gᵀ F`, `Fᵢ = mᵢ (ωᵢ² eᵢ − 2ζωᵢ (V_e − V_d)ᵢ)` per axis, `mᵢ` the inertia felt along
 //!   that axis (from the free robot's end-effector mobility, capped) (Sec. VI-B1);

@@ -1,6 +1,7 @@
 //! Builds the parts of a run from a checked [`Scenario`]: the true plant, the environment,
 //! the sensors, the OBSW and the HLS.
 
+use nalgebra::DMatrix;
 use orbhls_core::hls::{Baseline, BaselineKind, Hls, Method, M1, M2, M3};
 use orbhls_core::spatial::{Mat3, Vec3};
 use orbhls_core::{Inertia, Model, Motion, OrbitalRobot, Se3};
@@ -115,6 +116,38 @@ pub fn reduced_inertia_diagonal(
     Ok((0..lambda_q.nrows()).map(|i| lambda_q[(i, i)]).collect())
 }
 
+/// The joint PD's gain matrices `(K_p, K_d)`: shaped by the reduced inertia at `orbital.q0`
+/// (in full or its diagonal, `obsw.gains`), an explicit `kp` or `kd` replacing its matrix by
+/// a diagonal one.
+pub fn joint_pd_gains(
+    s: &Scenario,
+    j: &JointPdConfig,
+) -> orbhls_core::Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let c = &s.config;
+    let shaping = Shaping {
+        bandwidth_hz: j.bandwidth_hz,
+        damping: j.damping,
+    };
+    let mut robot = OrbitalRobot::new(&s.orbital, &c.orbital.ee_frame)?;
+    let lambda_q = robot.configure(&c.orbital.q0)?.lp().lambda_q().clone();
+    let (kp, kd) = match j.gains {
+        GainShaping::Full => JointPd::shaped_gain_matrices(&lambda_q, &shaping),
+        GainShaping::Diagonal => {
+            let diag: Vec<f64> = lambda_q.diagonal().iter().copied().collect();
+            let (kp, kd) = JointPd::shaped_gains(&diag, &shaping);
+            (diagonal(&kp), diagonal(&kd))
+        }
+    };
+    Ok((
+        j.kp.as_deref().map(diagonal).unwrap_or(kp),
+        j.kd.as_deref().map(diagonal).unwrap_or(kd),
+    ))
+}
+
+fn diagonal(k: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(k))
+}
+
 /// A fresh OBSW instance (one for the HLS run, one for the reference).
 pub fn obsw(s: &Scenario) -> orbhls_core::Result<Box<dyn Obsw>> {
     let c = &s.config;
@@ -122,15 +155,10 @@ pub fn obsw(s: &Scenario) -> orbhls_core::Result<Box<dyn Obsw>> {
     let (g_b0, _) = initial_base(c);
     Ok(match &c.obsw {
         ObswConfig::JointPd(j) => {
-            let shaping = Shaping {
-                bandwidth_hz: j.bandwidth_hz,
-                damping: j.damping,
-            };
-            let diag = reduced_inertia_diagonal(&s.orbital, ee, q0)?;
-            let (kp, kd) = JointPd::shaped_gains(&diag, &shaping);
-            let kp = j.kp.clone().unwrap_or(kp);
-            let kd = j.kd.clone().unwrap_or(kd);
-            Box::new(JointPd::new(q0, &j.q_goal, j.t_start, j.duration, kp, kd))
+            let (kp, kd) = joint_pd_gains(s, j)?;
+            Box::new(JointPd::with_matrices(
+                q0, &j.q_goal, j.t_start, j.duration, kp, kd,
+            ))
         }
         ObswConfig::CartesianPd(x) => Box::new(CartesianPd::new(
             &s.orbital,

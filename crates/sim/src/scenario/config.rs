@@ -511,12 +511,28 @@ pub struct JointPdConfig {
     /// Damping ratio.
     #[serde(default = "defaults::damping")]
     pub damping: f64,
-    /// Explicit proportional gains (N m/rad), overriding the shaped ones.
+    /// How the gains are shaped by the reduced inertia `Λ_q` at `orbital.q0`.
+    #[serde(default)]
+    pub gains: GainShaping,
+    /// Explicit per-joint proportional gains (N m/rad), overriding the shaped ones.
     #[serde(default)]
     pub kp: Option<Vec<f64>>,
-    /// Explicit derivative gains (N m s/rad).
+    /// Explicit per-joint derivative gains (N m s/rad).
     #[serde(default)]
     pub kd: Option<Vec<f64>>,
+}
+
+/// The joint PD's gain shaping (`obsw.gains`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GainShaping {
+    /// `K_p = ω² Λ_q`, `K_d = 2ζω Λ_q`: every mode of the free arm at the stated bandwidth.
+    #[default]
+    Full,
+    /// `k_p,i = ω² Λ_q,ii`, `k_d,i = 2ζω Λ_q,ii` from the diagonal only: the coupled modes
+    /// get higher bandwidths (up to about 80 Hz on the LWR-4 at scenario 1's start), which a
+    /// loop delay of 2 ms destabilizes (see `docs/loop-analysis.md`).
+    Diagonal,
 }
 
 /// The Cartesian controllers.

@@ -2,14 +2,15 @@
 
 use nalgebra::{DMatrix, DVector};
 use orbhls_core::hls::OrbitalState;
-use orbhls_core::Force;
+use orbhls_core::{Force, Model, OrbitalRobot};
 
 use crate::obsw::{quintic, Obsw, ObswOutput, Shaping};
 
 /// Joint PD `τ̂ = K_p (q_d − q) + K_d (q̇_d − q̇)`, `F̂_b = 0`, with `q_d` the quintic from
 /// `q_start` to `q_goal` over `[t_start, t_start + duration]` and `K_p`, `K_d` gain matrices
-/// (per-joint gains are the diagonal case).
-#[derive(Clone, Debug, PartialEq)]
+/// (per-joint gains are the diagonal case), constant or scheduled by the reduced inertia at
+/// the state's joints.
+#[derive(Clone, Debug)]
 pub struct JointPd {
     q_start: Vec<f64>,
     q_goal: Vec<f64>,
@@ -19,6 +20,14 @@ pub struct JointPd {
     kd: DMatrix<f64>,
     e: DVector<f64>,
     ed: DVector<f64>,
+    schedule: Option<Schedule>,
+}
+
+/// `K_p = ω² Λ_q(q)`, `K_d = 2ζω Λ_q(q)` at the state's joints.
+#[derive(Clone, Debug)]
+struct Schedule {
+    robot: OrbitalRobot,
+    shaping: Shaping,
 }
 
 impl JointPd {
@@ -61,7 +70,34 @@ impl JointPd {
             kd,
             e: DVector::zeros(n),
             ed: DVector::zeros(n),
+            schedule: None,
         }
+    }
+
+    /// A PD whose gains `K_p = ω² Λ_q(q)`, `K_d = 2ζω Λ_q(q)` follow the reduced inertia of
+    /// the floating `orbital` robot at the state's joints, re-evaluated every period (no
+    /// allocation): the free arm's closed loop `ë + 2ζω ė + ω² e = 0` holds at every
+    /// configuration, to first order in the error.
+    pub fn scheduled(
+        orbital: &Model,
+        ee_frame: &str,
+        q_start: &[f64],
+        q_goal: &[f64],
+        t_start: f64,
+        duration: f64,
+        shaping: Shaping,
+    ) -> orbhls_core::Result<Self> {
+        let mut robot = OrbitalRobot::new(orbital, ee_frame)?;
+        let (kp, kd) =
+            Self::shaped_gain_matrices(robot.configure(q_start)?.lp().lambda_q(), &shaping);
+        let mut pd = Self::with_matrices(q_start, q_goal, t_start, duration, kp, kd);
+        pd.schedule = Some(Schedule { robot, shaping });
+        Ok(pd)
+    }
+
+    /// Whether the gains follow the reduced inertia at the state's joints.
+    pub fn is_scheduled(&self) -> bool {
+        self.schedule.is_some()
     }
 
     /// Per-joint gains `k_p,i = ω² Λ_ii`, `k_d,i = 2ζω Λ_ii` from the diagonal of a reduced
@@ -85,12 +121,12 @@ impl JointPd {
         (lambda_q * k, lambda_q * d)
     }
 
-    /// The proportional gain matrix `K_p`.
+    /// The proportional gain matrix `K_p` (of the last period, when scheduled).
     pub fn kp(&self) -> &DMatrix<f64> {
         &self.kp
     }
 
-    /// The derivative gain matrix `K_d`.
+    /// The derivative gain matrix `K_d` (of the last period, when scheduled).
     pub fn kd(&self) -> &DMatrix<f64> {
         &self.kd
     }
@@ -107,6 +143,13 @@ impl Obsw for JointPd {
         s: &OrbitalState,
         out: &mut ObswOutput,
     ) -> orbhls_core::Result<()> {
+        if let Some(sch) = self.schedule.as_mut() {
+            let (k, d) = sch.shaping.gains();
+            let c = sch.robot.configure(s.q.as_slice())?;
+            let lambda_q = c.lp().lambda_q();
+            self.kp.zip_apply(lambda_q, |g, l| *g = k * l);
+            self.kd.zip_apply(lambda_q, |g, l| *g = d * l);
+        }
         let (sc, ds) = quintic(t, self.t_start, self.duration);
         let n = self.q_start.len();
         for i in 0..n {

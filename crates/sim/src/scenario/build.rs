@@ -116,22 +116,28 @@ pub fn reduced_inertia_diagonal(
     Ok((0..lambda_q.nrows()).map(|i| lambda_q[(i, i)]).collect())
 }
 
-/// The joint PD's gain matrices `(K_p, K_d)`: shaped by the reduced inertia at `orbital.q0`
-/// (in full or its diagonal, `obsw.gains`), an explicit `kp` or `kd` replacing its matrix by
-/// a diagonal one.
+/// The joint PD's gain matrices `(K_p, K_d)` in effect at the joints `q`: shaped by the
+/// reduced inertia (`obsw.gains`: in full at `q`, in full at `orbital.q0`, or its diagonal at
+/// `orbital.q0`); an explicit `kp` or `kd` makes them constant, replacing its matrix by a
+/// diagonal one and shaping the other at `orbital.q0`.
 pub fn joint_pd_gains(
     s: &Scenario,
     j: &JointPdConfig,
+    q: &[f64],
 ) -> orbhls_core::Result<(DMatrix<f64>, DMatrix<f64>)> {
     let c = &s.config;
     let shaping = Shaping {
         bandwidth_hz: j.bandwidth_hz,
         damping: j.damping,
     };
+    let scheduled = j.gains == GainShaping::Full && j.kp.is_none() && j.kd.is_none();
+    let at = if scheduled { q } else { &c.orbital.q0 };
     let mut robot = OrbitalRobot::new(&s.orbital, &c.orbital.ee_frame)?;
-    let lambda_q = robot.configure(&c.orbital.q0)?.lp().lambda_q().clone();
+    let lambda_q = robot.configure(at)?.lp().lambda_q().clone();
     let (kp, kd) = match j.gains {
-        GainShaping::Full => JointPd::shaped_gain_matrices(&lambda_q, &shaping),
+        GainShaping::Full | GainShaping::FullAtStart => {
+            JointPd::shaped_gain_matrices(&lambda_q, &shaping)
+        }
         GainShaping::Diagonal => {
             let diag: Vec<f64> = lambda_q.diagonal().iter().copied().collect();
             let (kp, kd) = JointPd::shaped_gains(&diag, &shaping);
@@ -154,8 +160,24 @@ pub fn obsw(s: &Scenario) -> orbhls_core::Result<Box<dyn Obsw>> {
     let (q0, ee) = (&c.orbital.q0, c.orbital.ee_frame.as_str());
     let (g_b0, _) = initial_base(c);
     Ok(match &c.obsw {
+        ObswConfig::JointPd(j)
+            if j.gains == GainShaping::Full && j.kp.is_none() && j.kd.is_none() =>
+        {
+            Box::new(JointPd::scheduled(
+                &s.orbital,
+                ee,
+                q0,
+                &j.q_goal,
+                j.t_start,
+                j.duration,
+                Shaping {
+                    bandwidth_hz: j.bandwidth_hz,
+                    damping: j.damping,
+                },
+            )?)
+        }
         ObswConfig::JointPd(j) => {
-            let (kp, kd) = joint_pd_gains(s, j)?;
+            let (kp, kd) = joint_pd_gains(s, j, q0)?;
             Box::new(JointPd::with_matrices(
                 q0, &j.q_goal, j.t_start, j.duration, kp, kd,
             ))

@@ -511,10 +511,11 @@ pub struct JointPdConfig {
     /// Damping ratio.
     #[serde(default = "defaults::damping")]
     pub damping: f64,
-    /// How the gains are shaped by the reduced inertia `Λ_q` at `orbital.q0`.
+    /// How the gains are shaped by the reduced inertia `Λ_q`.
     #[serde(default)]
     pub gains: GainShaping,
-    /// Explicit per-joint proportional gains (N m/rad), overriding the shaped ones.
+    /// Explicit per-joint proportional gains (N m/rad), overriding the shaped ones (the gains
+    /// are then constant: the other one shaped at `orbital.q0`).
     #[serde(default)]
     pub kp: Option<Vec<f64>>,
     /// Explicit per-joint derivative gains (N m s/rad).
@@ -526,12 +527,16 @@ pub struct JointPdConfig {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum GainShaping {
-    /// `K_p = ω² Λ_q`, `K_d = 2ζω Λ_q`: every mode of the free arm at the stated bandwidth.
+    /// `K_p = ω² Λ_q(q)`, `K_d = 2ζω Λ_q(q)` at the state's joints, every period: every mode
+    /// of the free arm at the stated bandwidth, at every configuration.
     #[default]
     Full,
-    /// `k_p,i = ω² Λ_q,ii`, `k_d,i = 2ζω Λ_q,ii` from the diagonal only: the coupled modes
-    /// get higher bandwidths (up to about 80 Hz on the LWR-4 at scenario 1's start), which a
-    /// loop delay of 2 ms destabilizes (see `docs/loop-analysis.md`).
+    /// `K_p = ω² Λ_q(q₀)`, `K_d = 2ζω Λ_q(q₀)`, constant: the stated bandwidth at the start
+    /// only (away from it, the modes spread: up to 9 Hz at scenario 1's goal).
+    FullAtStart,
+    /// `k_p,i = ω² Λ_q,ii(q₀)`, `k_d,i = 2ζω Λ_q,ii(q₀)` from the diagonal only: the coupled
+    /// modes get much faster velocity loops, which 2 ms of loop delay destabilize at
+    /// scenario 1's start (see `docs/loop-analysis.md`).
     Diagonal,
 }
 

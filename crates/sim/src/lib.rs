@@ -11,6 +11,8 @@
 //! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
+//! - [`analysis`]: the fixed-base M1 loop linearized at rest, its spectrum against the loop
+//!   delay;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
 //!   [`log`]: MCAP logs.
 //!
@@ -22,6 +24,7 @@
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod contact;
 pub mod error;
 pub mod integrator;

@@ -3,6 +3,7 @@
 //! ```text
 //! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N] [--deterministic]
 //! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json] [--deterministic]
+//! orbhls analyze SCENARIO.toml [--delays 0..12] [--at start|goal] [--friction viscous|tangent|none] [--json analysis.json]
 //! ```
 //!
 //! Exit codes: 0 success, 2 usage or configuration error, 1 run failure, 3 safety fault (the
@@ -10,6 +11,7 @@
 //! the MCAP log is complete up to it).
 #![forbid(unsafe_code)]
 
+use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -17,6 +19,7 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use orbhls_core::hls::Method;
+use orbhls_sim::analysis::{AnalysisOptions, FrictionModel, Point};
 use orbhls_sim::metrics::Summary;
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::{scenario, SimError};
@@ -74,6 +77,60 @@ enum Command {
         #[arg(long)]
         deterministic: bool,
     },
+    /// Linearize the fixed-base M1 loop at rest and print its spectral radius against the
+    /// total loop delay (measurement plus command delay, in periods).
+    Analyze {
+        /// The scenario file (TOML): a fixed-base facility with the joint PD.
+        scenario: PathBuf,
+        /// Total loop delays in periods, `A..B` (inclusive) or one number.
+        #[arg(long, default_value = "0..12", value_parser = parse_delays)]
+        delays: RangeInclusive<usize>,
+        /// Where to linearize: `start` (orbital.q0) or `goal` (obsw.q_goal).
+        #[arg(long, default_value = "start", value_parser = parse_point)]
+        at: Point,
+        /// The plant's friction in the model: `viscous`, `tangent` (with the Coulomb slope at
+        /// rest) or `none`.
+        #[arg(long, default_value = "viscous", value_parser = parse_friction)]
+        friction: FrictionModel,
+        /// Write the analysis (with every eigenvalue) as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+}
+
+fn parse_delays(s: &str) -> Result<RangeInclusive<usize>, String> {
+    let num = |x: &str| {
+        x.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`{s}` is not a delay range (e.g. 0..12)"))
+    };
+    let (a, b) = match s.split_once("..") {
+        Some((a, b)) => (num(a)?, num(b.trim_start_matches('='))?),
+        None => (num(s)?, num(s)?),
+    };
+    if a > b {
+        return Err(format!("empty delay range `{s}`"));
+    }
+    Ok(a..=b)
+}
+
+fn parse_point(s: &str) -> Result<Point, String> {
+    match s {
+        "start" => Ok(Point::Start),
+        "goal" => Ok(Point::Goal),
+        _ => Err(format!("unknown point `{s}` (start, goal)")),
+    }
+}
+
+fn parse_friction(s: &str) -> Result<FrictionModel, String> {
+    match s {
+        "viscous" => Ok(FrictionModel::Viscous),
+        "tangent" => Ok(FrictionModel::Tangent),
+        "none" => Ok(FrictionModel::None),
+        _ => Err(format!(
+            "unknown friction model `{s}` (viscous, tangent, none)"
+        )),
+    }
 }
 
 /// Exit code of a run stopped by a safety fault.
@@ -101,6 +158,13 @@ fn main() -> ExitCode {
             summary,
             deterministic,
         } => compare(&scenario, methods, seed, summary, deterministic),
+        Command::Analyze {
+            scenario,
+            delays,
+            at,
+            friction,
+            json,
+        } => analyze(&scenario, delays, at, friction, json).map(|()| false),
     };
     match result {
         Ok(false) => ExitCode::SUCCESS,
@@ -215,4 +279,25 @@ fn compare(
         faulted |= report_faults(s);
     }
     Ok(faulted)
+}
+
+fn analyze(
+    path: &Path,
+    delays: RangeInclusive<usize>,
+    at: Point,
+    friction: FrictionModel,
+    json: Option<PathBuf>,
+) -> Result<(), SimError> {
+    let s = scenario::load(path)?;
+    let opts = AnalysisOptions {
+        delays,
+        at,
+        friction,
+    };
+    let a = orbhls_sim::analysis::analyze(&s, &opts)?;
+    print!("{}", table::analysis(&a));
+    if let Some(p) = json {
+        write_json(&p, &a)?;
+    }
+    Ok(())
 }

@@ -1,5 +1,8 @@
-//! Plain-text tables of run summaries.
+//! Plain-text tables of run summaries and loop analyses.
 
+use std::fmt::Write;
+
+use orbhls_sim::analysis::LoopAnalysis;
 use orbhls_sim::metrics::Summary;
 
 /// The rows shown: label, unit, value.
@@ -111,4 +114,55 @@ pub fn compare(summaries: &[Summary]) -> String {
 /// The table of one run.
 pub fn single(s: &Summary) -> String {
     compare(std::slice::from_ref(s))
+}
+
+/// One line per total loop delay: spectral radius, the dominant and the fastest mode; then
+/// the first unstable delay.
+pub fn analysis(a: &LoopAnalysis) -> String {
+    let mut out = String::new();
+    let ms = |d: usize| d as f64 * a.dt * 1e3;
+    let hz: Vec<String> = a.orbital_hz.iter().map(|f| format!("{f:.2}")).collect();
+    let _ = writeln!(
+        out,
+        "{}: the fixed-base M1 loop at rest, linearized",
+        a.scenario
+    );
+    let rates: Vec<String> = a
+        .orbital_damping_rates
+        .iter()
+        .map(|r| format!("{r:.1}"))
+        .collect();
+    let _ = writeln!(out, "free orbital arm under the PD (Hz): {}", hz.join(" "));
+    let _ = writeln!(out, "its velocity-loop rates (1/s): {}", rates.join(" "));
+    let _ = writeln!(
+        out,
+        "{:>5} {:>8} {:>10} {:>12} {:>12} {:>10}",
+        "delay", "ms", "radius", "dominant Hz", "fast |z|", "fast Hz"
+    );
+    for r in &a.rows {
+        let _ = writeln!(
+            out,
+            "{:>5} {:>8.1} {:>10.5} {:>12.2} {:>12.5} {:>10.2}{}",
+            r.total_delay,
+            ms(r.total_delay),
+            r.spectral_radius,
+            r.dominant_hz,
+            r.fast_mode_modulus,
+            r.fast_mode_hz,
+            if r.spectral_radius > 1.0 {
+                "  unstable"
+            } else {
+                ""
+            }
+        );
+    }
+    let _ = match a.first_unstable_delay {
+        Some(d) => writeln!(
+            out,
+            "first unstable total loop delay: {d} periods ({:.1} ms)",
+            ms(d)
+        ),
+        None => writeln!(out, "stable over the whole range"),
+    };
+    out
 }

@@ -46,6 +46,7 @@ from ._orbhls import (
     ScenarioNotFoundError,
     Supervisor,
     __version__,
+    loop_analysis,
 )
 
 __all__ = [
@@ -61,4 +62,5 @@ __all__ = [
     "ScenarioNotFoundError",
     "Supervisor",
     "__version__",
+    "loop_analysis",
 ]

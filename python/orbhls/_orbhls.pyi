@@ -956,3 +956,43 @@ class Supervisor:
     @property
     def nq(self) -> int:
         """Number of arm joints."""
+
+class _LoopAnalysis(TypedDict):
+    scenario: str
+    q: _Vector
+    dt: float
+    orbital_hz: _Vector
+    orbital_damping_rates: _Vector
+    delays: npt.NDArray[np.int64]
+    spectral_radius: _Vector
+    dominant_hz: _Vector
+    fast_mode_modulus: _Vector
+    fast_mode_hz: _Vector
+    eigenvalues: list[npt.NDArray[np.complex128]]
+    first_unstable_delay: int | None
+
+def loop_analysis(
+    scenario: Scenario,
+    delays: tuple[int, int] = (0, 12),
+    at: Literal["start", "goal"] = "start",
+    friction: Literal["viscous", "tangent", "none"] = "viscous",
+) -> _LoopAnalysis:
+    """The fixed-base M1 loop of ``scenario`` (a fixed-base facility with the joint PD)
+    linearized at rest at ``orbital.q0`` (``at="start"``) or ``obsw.q_goal`` (``"goal"``), for
+    every total loop delay ``d`` of ``delays`` (inclusive bounds, periods; ``d`` =
+    ``sensors.measurement_delay + sensors.command_delay``, 1 by default).
+
+    ``friction``: the plant's friction in the model, its viscous part (``"viscous"``), with
+    the Coulomb term's slope at rest (``"tangent"``, small oscillations) or none.
+
+    Returns a dict: ``delays`` and, per delay, ``spectral_radius`` (stable below 1),
+    ``dominant_hz`` (frequency of the eigenvalue of largest modulus), ``fast_mode_modulus``
+    and ``fast_mode_hz`` (the largest eigenvalue above 20 Hz), ``eigenvalues`` (one complex
+    array per delay, by decreasing modulus); ``orbital_hz`` and ``orbital_damping_rates``,
+    the free orbital arm's natural frequencies and velocity-loop rates under the PD;
+    ``first_unstable_delay`` (``None``: stable over the range); ``q`` and ``dt``.
+
+    Raises:
+        OrbhlsError: the scenario has no fixed-base facility or no joint PD.
+        ValueError: an unknown ``at`` or ``friction``, or an empty range.
+    """

@@ -19,6 +19,7 @@
 
 use pyo3::prelude::*;
 
+mod analysis;
 mod batch;
 mod convert;
 pub mod hls;
@@ -50,6 +51,7 @@ fn _orbhls(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<safety::PySupervisor>()?;
 
     m.add_class::<scenario::PyScenario>()?;
+    m.add_function(wrap_pyfunction!(analysis::loop_analysis, m)?)?;
     scenario::register_errors(m)?;
     Ok(())
 }

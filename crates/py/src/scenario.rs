@@ -54,7 +54,7 @@ pub(crate) fn register_errors(m: &Bound<'_, PyModule>) -> PyResult<()> {
 
 /// A simulator error as a Python exception carrying its text: configuration errors and run
 /// failures are `OrbhlsError`, a log that cannot be written is an `OSError`.
-fn sim_err(e: SimError) -> PyErr {
+pub(crate) fn sim_err(e: SimError) -> PyErr {
     match e {
         SimError::Output { .. } => PyOSError::new_err(e.to_string()),
         _ => OrbhlsError::new_err(e.to_string()),
@@ -363,6 +363,13 @@ pub struct PyScenario {
     inner: Arc<Scenario>,
     /// Built by ``from_dict``: no file.
     from_dict: bool,
+}
+
+impl PyScenario {
+    /// The loaded scenario.
+    pub(crate) fn scenario(&self) -> Arc<Scenario> {
+        Arc::clone(&self.inner)
+    }
 }
 
 /// How errors of ``from_dict`` name the scenario (in place of a file).

@@ -375,3 +375,20 @@ fn random_goals_study() {
         );
     }
 }
+
+#[test]
+fn only_the_total_loop_delay_matters() {
+    use orbhls_sim::analysis::{LinearParts, LoopModel};
+    let s = scenario1(GainShaping::Diagonal, 1, 2.0, |_| {});
+    let p = LinearParts::of(&s, &s.config.orbital.q0, FrictionModel::Viscous).unwrap();
+    let radius = |dm, dc| {
+        LoopModel::new(&p, dm, dc)
+            .unwrap()
+            .spectrum()
+            .unwrap()
+            .spectral_radius
+    };
+    for (dm, dc) in [(0, 3), (1, 2), (2, 1)] {
+        assert!((radius(dm, dc) - radius(3, 0)).abs() < 1e-9, "{dm} + {dc}");
+    }
+}

@@ -115,11 +115,11 @@ impl Trace {
             .collect();
         let power = |f: f64| {
             let mut p = 0.0;
-            for j in 0..n {
+            for (j, m) in mean.iter().enumerate() {
                 let (mut re, mut im) = (0.0, 0.0);
                 for k in 0..len {
                     let ph = 2.0 * std::f64::consts::PI * f * k as f64 * self.dt;
-                    let x = w(k) * (self.qd[a + k][j] - mean[j]);
+                    let x = w(k) * (self.qd[a + k][j] - m);
                     re += x * ph.cos();
                     im -= x * ph.sin();
                 }

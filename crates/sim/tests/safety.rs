@@ -620,13 +620,28 @@ fn class_torque_beyond_the_effort_limit() {
 #[test]
 fn class_torque_rate_beyond_its_limit() {
     // A 30 N m offset on joint 0 from t on: within the effort limit, faster than 1e4 N m/s.
+    // The per-joint gains: their stiff coupled directions brake the arm before any other
+    // limit than the rate's is reached (the full gains let joint 2 pass its velocity limit
+    // 9 ms after the step).
     let f = inject(FaultKind::TorqueStep, 0.1, 0, 0, 30.0);
-    let tight = |c: &mut ScenarioConfig| c.safety.torque_rate_limit = 1.0e4;
+    let diagonal = |c: &mut ScenarioConfig| {
+        if let orbhls_sim::scenario::config::ObswConfig::JointPd(j) = &mut c.obsw {
+            j.gains = orbhls_sim::scenario::config::GainShaping::Diagonal;
+        }
+    };
+    let tight = |c: &mut ScenarioConfig| {
+        diagonal(c);
+        c.safety.torque_rate_limit = 1.0e4;
+    };
     let s = class_scenario(LWR4, 0.15, tight, f);
     let (got, _) = faulted_run(&s, Method::M1, "rate", "tau_rate");
     assert_eq!((got.index, got.limit), (Some(0), 1.0e4));
     // The value is the rate the HLS commanded: the same run without the rate limit.
-    let loose = class_scenario(LWR4, 0.15, |c| c.safety.torque_rate_limit = 1.0e9, f);
+    let loose_limit = |c: &mut ScenarioConfig| {
+        diagonal(c);
+        c.safety.torque_rate_limit = 1.0e9;
+    };
+    let loose = class_scenario(LWR4, 0.15, loose_limit, f);
     let free = run_recorded(&loose, Method::M1, "rate-free");
     assert!(free.summary.faults.is_empty(), "{:?}", free.summary.faults);
     let (a, b) = (&free.periods[99].tau, &free.periods[100].tau);

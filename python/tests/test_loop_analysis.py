@@ -24,7 +24,7 @@ def test_full_gains_are_stable_past_10_ms_at_the_stated_bandwidth():
     np.testing.assert_array_equal(a["delays"], np.arange(13))
     assert a["spectral_radius"].shape == (13,)
     assert np.all(a["spectral_radius"] < 1.0)
-    for d, z in zip(a["delays"], a["eigenvalues"]):
+    for d, z in zip(a["delays"], a["eigenvalues"], strict=True):
         assert z.dtype == np.complex128
         assert z.shape == (28 + 7 * min(d, 1) * 2 + 7 * (d - min(d, 1)),)
         assert np.abs(z[0]) == pytest.approx(a["spectral_radius"][d])

@@ -37,7 +37,7 @@ def figure(out_dir: str | Path) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
     colors = {"full": "tab:green", "full_at_start": "tab:blue", "diagonal": "tab:red"}
-    for ax, at in zip(axes[:2], ("start", "goal")):
+    for ax, at in zip(axes[:2], ("start", "goal"), strict=True):
         for g, a in analyses(at).items():
             ax.plot(a["delays"], a["spectral_radius"], "o-", ms=3, color=colors[g], label=g)
         ax.axhline(1.0, color="k", lw=0.8)

@@ -12,6 +12,8 @@
 //! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
+//! - [`analysis`]: the fixed-base M1 loop linearized at rest, its spectrum against the loop
+//!   delay;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
 //!   [`passivity`]: the passivity observer over a run; [`log`]: MCAP logs.
 //!
@@ -23,6 +25,7 @@
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod contact;
 pub mod energy;
 pub mod error;

@@ -514,12 +514,33 @@ pub struct JointPdConfig {
     /// Damping ratio.
     #[serde(default = "defaults::damping")]
     pub damping: f64,
-    /// Explicit proportional gains (N m/rad), overriding the shaped ones.
+    /// How the gains are shaped by the reduced inertia `Λ_q`.
+    #[serde(default)]
+    pub gains: GainShaping,
+    /// Explicit per-joint proportional gains (N m/rad), overriding the shaped ones (the gains
+    /// are then constant: the other one shaped at `orbital.q0`).
     #[serde(default)]
     pub kp: Option<Vec<f64>>,
-    /// Explicit derivative gains (N m s/rad).
+    /// Explicit per-joint derivative gains (N m s/rad).
     #[serde(default)]
     pub kd: Option<Vec<f64>>,
+}
+
+/// The joint PD's gain shaping (`obsw.gains`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GainShaping {
+    /// `K_p = ω² Λ_q(q)`, `K_d = 2ζω Λ_q(q)` at the state's joints, every period: every mode
+    /// of the free arm at the stated bandwidth, at every configuration.
+    #[default]
+    Full,
+    /// `K_p = ω² Λ_q(q₀)`, `K_d = 2ζω Λ_q(q₀)`, constant: the stated bandwidth at the start
+    /// only (away from it, the modes spread: up to 9 Hz at scenario 1's goal).
+    FullAtStart,
+    /// `k_p,i = ω² Λ_q,ii(q₀)`, `k_d,i = 2ζω Λ_q,ii(q₀)` from the diagonal only: the coupled
+    /// modes get much faster velocity loops, which 2 ms of loop delay destabilize at
+    /// scenario 1's start (see `docs/loop-analysis.md`).
+    Diagonal,
 }
 
 /// The Cartesian controllers.

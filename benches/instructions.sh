@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Counted instructions (valgrind's callgrind) of one M1 period and of RNEA, CRBA, ABA and the
+# Counted instructions (valgrind's callgrind) of one M1 period (without delay compensation,
+# with prediction, with prediction and passivity) and of RNEA, CRBA, ABA and the
 # frame Jacobian on the LWR-4, against the counts committed in benches/instructions.txt.
 # Counts do not depend on machine load, so a slower change shows here whatever the machine is
 # doing. Fails when a count exceeds its committed value by more than 3 %.
@@ -12,6 +13,9 @@ file=benches/instructions.txt
 now="$(mktemp)"
 m1="$(benches/callgrind_m1.sh | awk '{print $5}')"
 echo "m1_period $m1" > "$now"
+for comp in prediction both; do
+  echo "m1_period_$comp $(benches/callgrind_m1.sh "$comp" | awk '{print $5}')" >> "$now"
+done
 benches/callgrind_algorithms.sh | awk '{print $1 "_" $2, $3}' >> "$now"
 if [ "${1:-}" = --update ]; then
   cp "$now" "$file"

@@ -3,11 +3,13 @@
 //! facility (an unchanged `q` would be served from the last configuration), for counting
 //! instructions: `benches/callgrind_m1.sh` runs it under callgrind for two N and
 //! reports the difference per period, which excludes start-up and model loading.
-//! Run: `cargo run --release --example m1_steps -- 1000`.
+//! A second argument selects the delay compensation (`none`, `prediction`, `passivity`,
+//! `both`; over a loop delay of 5 periods), for its added cost per period.
+//! Run: `cargo run --release --example m1_steps -- 1000 [both]`.
 
 use std::hint::black_box;
 
-use orbhls::hls::{Hls, HlsConfig, Measurement, ObswCommand, M1};
+use orbhls::hls::{Compensation, Hls, HlsConfig, Measurement, ObswCommand, M1};
 use orbhls::spatial::Vec3;
 use orbhls::{model_from_urdf_file, Force, Motion, Root, Se3};
 
@@ -16,7 +18,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let assets = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
     let orbital = model_from_urdf_file(format!("{assets}/orbital_lwr4.urdf"), Root::Floating)?;
     let ogfm = model_from_urdf_file(format!("{assets}/lwr4.urdf"), Root::Fixed)?;
-    let mut hls = M1::new(&orbital, &ogfm, "tool", HlsConfig::default())?;
+    let compensation = match std::env::args().nth(2) {
+        Some(name) => Compensation::parse(&name).ok_or("unknown compensation")?,
+        None => Compensation::None,
+    };
+    let config = HlsConfig {
+        compensation,
+        loop_delay: 5,
+        ..HlsConfig::default()
+    };
+    let mut hls = M1::new(&orbital, &ogfm, "tool", config)?;
     let q = [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
     let q_next = [0.2001, 0.5, -0.3, -1.2, 0.4, 0.8, -0.1];
     let qd = [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.05];

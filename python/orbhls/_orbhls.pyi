@@ -258,7 +258,6 @@ class _OrbitalState(TypedDict):
     qd: _Vector
     """Joint velocities (rad/s), shape (nq,)."""
 
-@disjoint_base
 _Compensation = Literal["none", "prediction", "passivity", "both"]
 
 class _Passivity(TypedDict):
@@ -282,6 +281,7 @@ class _Passivity(TypedDict):
     port_dissipated: float
     """M3: everything the locked-momentum damping has dissipated (J)."""
 
+@disjoint_base
 class Hls:
     """Base class of the HLS modalities; not constructible itself.
 

@@ -13,7 +13,9 @@ def test_compensation_keywords_are_checked(floating, fixed, vehicle):
         orbhls.M1(floating, fixed, TOOL, compensation="smith")
     with pytest.raises(TypeError, match="compensation: expected a str"):
         orbhls.M1(floating, fixed, TOOL, compensation=1)
-    with pytest.raises(ValueError, match=r"loop_delay: expected an integer >= 0 \(control periods\), got -1"):
+    with pytest.raises(
+        ValueError, match=r"loop_delay: expected an integer >= 0 \(control periods\), got -1"
+    ):
         orbhls.M1(floating, fixed, TOOL, loop_delay=-1)
     with pytest.raises(ValueError, match="loop_delay: expected an integer >= 0"):
         orbhls.M3(floating, vehicle, TOOL, loop_delay=1.5)

@@ -61,6 +61,17 @@ SUMMARY = {
     "limits",
     "wall_time_s",
     "contacts",
+    "compensation",
+}
+# M1 and M3 only: the passivity observer over the run.
+PASSIVITY = {
+    "observed_min",
+    "observed_end",
+    "dissipated",
+    "damping_max",
+    "damped_periods",
+    "port_observed_min",
+    "port_dissipated",
 }
 # Entries that measure the computer, not the simulation.
 TIMING_KEYS = {"timing", "wall_time_s"}
@@ -209,7 +220,12 @@ def test_missing_file_raises(tmp_path):
 def test_summary_has_the_keys_of_the_cli_json(runs, short):
     for method, r in runs.items():
         s = r["summary"]
-        assert set(s) == SUMMARY
+        if method in ("m1", "m3"):
+            assert set(s) == SUMMARY | {"passivity"}
+            assert set(s["passivity"]) == PASSIVITY
+        else:
+            assert set(s) == SUMMARY
+        assert s["compensation"] == "both"  # the scenarios' default
         assert set(s["momentum_drift_free"]) == PAIR
         assert set(s["tracking_error"]) == TRACKING
         assert set(s["tracking_error_total"]) == TRACKING
@@ -557,15 +573,17 @@ def test_mcap_log(tmp_path):
         reader = mcap_reader.make_reader(f)
         summary = reader.get_summary()
         channels = {c.topic: c for c in summary.channels.values()}
-        assert set(channels) == set(TOPICS)
+        # M1 logs its passivity observer as well.
+        topics = {**TOPICS, "/hls/passivity": "orbhls.Passivity"}
+        assert set(channels) == set(topics)
         for topic, c in channels.items():
             schema = summary.schemas[c.schema_id]
-            assert schema.name == TOPICS[topic], topic
+            assert schema.name == topics[topic], topic
             assert schema.encoding == "jsonschema"
             json.loads(schema.data)
             assert c.message_encoding == "json"
             assert summary.statistics.channel_message_counts[c.id] == k, topic
-        messages = {topic: [] for topic in TOPICS}
+        messages = {topic: [] for topic in topics}
         for _, channel, message in reader.iter_messages():
             messages[channel.topic].append((message.log_time, json.loads(message.data)))
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
@@ -676,6 +694,8 @@ def test_from_dict_changed_keys_change_the_run():
     config["name"] = "no pushes"
     del config["push"]
     config["sensors"] = {"encoder_noise": 0.0, "encoder_resolution": 0.0}
+    # Without the predictor, whose joints would run ahead of the measured ones.
+    config["hls"] = {"compensation": "none"}
     s = orbhls.Scenario.from_dict(config, base_dir=str(SCENARIOS_DIR))
     assert s.name == "no pushes"
     r = s.run("m1")
@@ -685,7 +705,9 @@ def test_from_dict_changed_keys_change_the_run():
     # Exact encoders: the HLS sees the facility's joints one period (the default measurement
     # delay) late, exactly; with the shipped noisy, quantized encoders it does not.
     np.testing.assert_array_equal(r["q"][1:], r["plant_q"][:-1])
-    noisy = orbhls.Scenario.from_dict(short_dict(), base_dir=SCENARIOS_DIR).run("m1")
+    noisy = orbhls.Scenario.from_dict(
+        {**short_dict(), "hls": {"compensation": "none"}}, base_dir=SCENARIOS_DIR
+    ).run("m1")
     assert not np.array_equal(noisy["q"][1:], noisy["plant_q"][:-1])
     assert np.abs(noisy["q"][1:] - noisy["plant_q"][:-1]).max() < 1e-4
 

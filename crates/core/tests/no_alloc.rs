@@ -8,7 +8,7 @@ use counting_alloc::{allocations, Counting};
 
 use orbhls_core::algorithms::*;
 use orbhls_core::hls::{
-    Baseline, BaselineKind, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap,
+    Baseline, BaselineKind, Compensation, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap,
     VehicleMeasurement, M1, M2, M3,
 };
 use orbhls_core::spatial::Vec3;
@@ -91,11 +91,20 @@ fn every_hls_step_allocates_nothing_after_construction() {
         vehicle_map: VehicleMap::Paper,
         ..cfg
     };
+    // The delay compensation, both parts, over 3 periods of loop delay.
+    let both = HlsConfig {
+        compensation: Compensation::Both,
+        loop_delay: 3,
+        vehicle_delay: 0.008,
+        ..cfg
+    };
     let mut all: Vec<Box<dyn Hls>> = vec![
         Box::new(M1::new(&orbital, &ogfm, "tool", cfg).unwrap()),
         Box::new(M2::new(&orbital, &vm, "tool", cfg).unwrap()),
         Box::new(M2::new(&orbital, &vm, "tool", paper).unwrap()),
         Box::new(M3::new(&orbital, &vm, "tool", cfg).unwrap()),
+        Box::new(M1::new(&orbital, &ogfm, "tool", both).unwrap()),
+        Box::new(M3::new(&orbital, &vm, "tool", both).unwrap()),
         Box::new(Baseline::new(BaselineKind::P0, &orbital, &ogfm, "tool", cfg).unwrap()),
         Box::new(Baseline::new(BaselineKind::P1, &orbital, &ogfm, "tool", cfg).unwrap()),
         Box::new(Baseline::on_vehicle(BaselineKind::P1, &orbital, &vm, "tool", cfg).unwrap()),

@@ -12,12 +12,14 @@
 //!   stated bandwidth and keep the loop stable past 10 ms of loop delay; the runs agree;
 //! - seeded random goals: with the diagonal gains some runs stop, with the full gains none.
 //!
-//! Total loop delay `D` = `sensors.measurement_delay + sensors.command_delay` (periods); the
+//! The runs are without delay compensation (`[hls] compensation = "none"`), the loop the model
+//! describes. Total loop delay `D` = `sensors.measurement_delay + sensors.command_delay` (periods); the
 //! scenario's default is `D = 1` (1 ms).
 
 mod common;
 
 use common::scenario_path;
+use orbhls_core::hls::Compensation;
 use orbhls_sim::analysis::{analyze, AnalysisOptions, FrictionModel, LoopAnalysis, Point};
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario::config::{GainShaping, ObswConfig};
@@ -33,6 +35,8 @@ fn scenario1(
     let path = scenario_path("scenario1_lwr4.toml");
     let mut c = scenario::load(&path).unwrap().config;
     c.duration = duration;
+    // The model is the loop without delay compensation.
+    c.hls.compensation = Compensation::None;
     c.sensors.measurement_delay = d.min(1);
     c.sensors.command_delay = d - d.min(1);
     if let ObswConfig::JointPd(j) = &mut c.obsw {

@@ -260,7 +260,7 @@ def _open_measured(m):
     c_none = max((v["created"] for v in none), default=math.nan)
     sp = m["setpoint_delays"]
     return (
-        f"compensated M1 completes at {len(done)} of {len(D)} loop delays ({D[0]}–{D[-1]} ms); joint error at 5 ms "
+        f"compensated M1 completes at {len(done)} of the {len(D)} loop delays from {D[0]} to {D[-1]} ms; joint error at 5 ms "
         f"{ratio:.2f} × the 1 ms value; contact momentum within {fmt(gmax)} of the reference up to 5 ms; stiff client "
         f"({sp[0]}–{sp[-1]} ms set-point delay): restitution within {fmt(e_both)} of the reference, port energy "
         f"created ≤ {fmt(c_both)} of the contact energy (uncompensated: up to {fmt(c_none)})"

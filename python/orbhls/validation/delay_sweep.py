@@ -178,7 +178,13 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
         ("vehicle, loop delay: M3 uncompensated", "sw_veh_cmd{}_m3_none", D, "tab:pink", "o:"),
         ("vehicle, loop delay: P1", "sw_veh_cmd{}_p1", D, "tab:red", "s--"),
         ("vehicle, set-point delay: M3", "sw_veh_sp{}_m3", SP, "tab:green", "o-"),
-        ("vehicle, set-point delay: M3 uncompensated", "sw_veh_sp{}_m3_none", SP, "tab:olive", "o:"),
+        (
+            "vehicle, set-point delay: M3 uncompensated",
+            "sw_veh_sp{}_m3_none",
+            SP,
+            "tab:olive",
+            "o:",
+        ),
         ("vehicle, set-point delay: P1", "sw_veh_sp{}_p1", SP, "tab:green", "s--"),
     ]
 
@@ -261,9 +267,7 @@ def analyse(ctx: Context, res: dict[str, Result]) -> Section:
             ),
             sweep_row("fixed base P1, loop delay", [res[f"sw_fixed_cmd{d}_p1"] for d in D], fns),
             sweep_row("vehicle M3, loop delay", [res[f"sw_veh_cmd{d}_m3"] for d in D], fns),
-            sweep_row(
-                "vehicle M3 uncompensated", [res[f"sw_veh_cmd{d}_m3_none"] for d in D], fns
-            ),
+            sweep_row("vehicle M3 uncompensated", [res[f"sw_veh_cmd{d}_m3_none"] for d in D], fns),
             sweep_row("vehicle P1, loop delay", [res[f"sw_veh_cmd{d}_p1"] for d in D], fns),
         ]
     )
@@ -337,7 +341,9 @@ def compensation(st: Settings, res: dict[str, Result]) -> tuple[str, dict]:
     """The delay compensation on and off: scenario 1's sweeps, the stiff client with the
     vehicle's set-point delays and the impact-like push with loop delays."""
     D, SP = st.delays, st.setpoint_delays
-    fixed = {d: res[f"sw_fixed_cmd{d}_m1"] for d in D if d >= 1}
+    # The facility's range: 1 to 10 ms of loop delay (FRI, F/T filtering, a few more periods).
+    fixed = {d: res[f"sw_fixed_cmd{d}_m1"] for d in D if 1 <= d <= 10}
+    beyond = {d: res[f"sw_fixed_cmd{d}_m1"] for d in D if d > 10}
     joint = {d: joint_error(r.summary) for d, r in fixed.items() if r.ok}
     gain = {d: gain_error(r.summary) for d, r in fixed.items() if r.ok}
     rows, stiff = [], {}
@@ -383,7 +389,9 @@ predictor over the known loop delay (`sensors.measurement_delay + command_delay`
 set-points sent ahead by the vehicle's set-point delay, and the passivity observer and
 controller (`docs/method.md` § Delay compensation); the rows "uncompensated" are the same runs with
 `compensation = "none"`, the paper's method as it is. With compensation, the fixed base under
-M1 completes at every loop delay from 1 to {max(D)} ms; its joint error against the reference
+M1 completes at {len([r for r in fixed.values() if r.ok])} of the {len(fixed)} loop delays from 1 to 10 ms
+({", ".join(f"{d} ms {'completed' if r.ok else 'stopped'}" for d, r in beyond.items()) or "none beyond"});
+its joint error against the reference
 is {fmt(joint.get(1, math.nan))} rad at 1 ms, {fmt(joint.get(5, math.nan))} rad at 5 ms and
 {fmt(joint.get(10, math.nan))} rad at 10 ms, and the momentum gained in contact is within
 {fmt(max((abs(gain[d]) for d in gain if d <= 5), default=math.nan))} of the reference's up to
@@ -408,7 +416,7 @@ facility against the reference / of the momentum gained (linear):
 {nl.join(impact_rows)}
 """
     measured = dict(
-        delays=[d for d in D if d >= 1],
+        delays=list(fixed),
         completed=[d for d, r in fixed.items() if r.ok],
         joint=joint,
         gain=gain,

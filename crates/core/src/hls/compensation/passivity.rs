@@ -245,7 +245,7 @@ impl Passivity {
         self.next.state = s;
         self.next.delta = delta;
         self.next.damping_wrench = p * -alpha;
-        self.next.vdot_b = self.next.vdot_b - mu * alpha;
+        self.next.vdot_b -= mu * alpha;
         self.next.damping_wrench
     }
 

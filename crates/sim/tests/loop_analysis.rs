@@ -18,7 +18,7 @@
 
 mod common;
 
-use common::scenario_path;
+use common::{random_goals, scenario_path};
 use orbhls_core::hls::Compensation;
 use orbhls_sim::analysis::{analyze, AnalysisOptions, FrictionModel, LoopAnalysis, Point};
 use orbhls_sim::run::{RunOptions, Runner};
@@ -290,33 +290,6 @@ fn the_full_gains_put_the_arm_at_its_bandwidth_and_stay_stable_past_10_ms() {
             "D = {d}: {early:.3e} -> {late:.3e}"
         );
     }
-}
-
-/// `count` seeded goals within the joint limits less `margin`, each joint at most `reach`
-/// from `q0`.
-fn random_goals(s: &Scenario, count: usize, reach: f64, margin: f64, seed: u64) -> Vec<Vec<f64>> {
-    let mut state = seed;
-    let mut uniform = || {
-        // SplitMix64.
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let limits = s.facility.limits().to_vec();
-    let q0 = s.config.orbital.q0.clone();
-    (0..count)
-        .map(|_| {
-            q0.iter()
-                .zip(&limits)
-                .map(|(q, l)| {
-                    let x = q + reach * (2.0 * uniform() - 1.0);
-                    x.clamp(l.lower + margin, l.upper - margin)
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// Stopped runs out of the goals, for `gains` and the total loop delay `d`: a motion of 1 s

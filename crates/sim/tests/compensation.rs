@@ -1,6 +1,6 @@
 //! The delay compensation on the fixed base (scenario 1, M1): with the scenarios' default
-//! (`[hls] compensation = "both"`, over the loop delay they simulate), seeded random
-//! joint-space goals of the example OBSW complete without a safety stop at 1, 5 and 10 ms of
+//! (`[hls] compensation = "both"`, over the loop delay they simulate), the shipped and three
+//! seeded random joint-space goals of the example OBSW complete without a safety stop at 1, 5 and 10 ms of
 //! loop delay with 20 % unknown arm errors (with the example OBSW's default gains, shaped by the
 //! full reduced inertia); with the fragile per-joint gains of before, every goal stops at 5 ms
 //! without compensation, and the compensation carries the shipped goal through.
@@ -47,7 +47,11 @@ fn stopped(s: &Scenario) -> bool {
 #[test]
 fn compensated_m1_completes_random_goals_up_to_10_ms_with_unknown_errors() {
     let s = scenario::load(scenario_path("scenario1_lwr4.toml")).unwrap();
-    let goals = random_goals(&s, 3, 0.6, 0.2, 2026);
+    let ObswConfig::JointPd(shipped) = &s.config.obsw else {
+        panic!("scenario 1 runs the joint PD")
+    };
+    let mut goals = random_goals(&s, 3, 0.6, 0.2, 2026);
+    goals.push(shipped.q_goal.clone());
     for goal in &goals {
         for d in [1, 5, 10] {
             let run = scenario(goal, d, GainShaping::Full, Compensation::Both);
@@ -61,10 +65,12 @@ fn compensated_m1_completes_random_goals_up_to_10_ms_with_unknown_errors() {
         );
     }
     // The shipped goal with the per-joint gains: the compensation carries it through 5 ms.
-    let ObswConfig::JointPd(j) = &s.config.obsw else {
-        panic!("scenario 1 runs the joint PD")
-    };
-    let run = scenario(&j.q_goal, 5, GainShaping::Diagonal, Compensation::Both);
+    let run = scenario(
+        &shipped.q_goal,
+        5,
+        GainShaping::Diagonal,
+        Compensation::Both,
+    );
     assert!(
         !stopped(&run),
         "shipped goal, per-joint gains, 5 ms: stopped"

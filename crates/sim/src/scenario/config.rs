@@ -40,8 +40,7 @@ pub struct ScenarioConfig {
     /// `vehicle_map`, and the delay compensation `compensation`, `loop_delay`, `max_damping`,
     /// `vehicle_delay`). Unless given, `compensation` is `"both"`, `loop_delay` is the scenario's own,
     /// `sensors.measurement_delay + sensors.command_delay`, and `vehicle_delay` the admittance
-    /// vehicle's set-point delay `delay_cycles / interface_hz + command_delay · dt` (see
-    /// [`known_delays`]).
+    /// vehicle's set-point delay `delay_cycles / interface_hz` (see [`known_delays`]).
     #[serde(default)]
     pub hls: HlsConfig,
     /// Sensors and delays.
@@ -656,9 +655,9 @@ pub fn known_delays(config: &mut ScenarioConfig, raw: &toml::Table) {
     if !given("vehicle_delay") && config.facility.kind == FacilityKind::AdmittanceVehicle {
         let v = &config.facility.vehicle;
         if v.interface_hz > 0.0 {
-            // The command delay holds the set-points back as well.
-            let held = config.sensors.command_delay as f64 * config.dt;
-            config.hls.vehicle_delay = v.delay_cycles as f64 / v.interface_hz + held;
+            // Not the command delay: under prediction the simulated spacecraft already runs at
+            // the time the commands arrive.
+            config.hls.vehicle_delay = v.delay_cycles as f64 / v.interface_hz;
         }
     }
 }

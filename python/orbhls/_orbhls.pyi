@@ -821,6 +821,8 @@ class _RunResult(TypedDict):
 
     summary: _Summary
     """As the CLI's summary JSON."""
+    summary_json: str
+    """The summary as ``orbhls run --summary`` writes it (the same bytes)."""
     t: _Vector
     """(N,): start of each control period (s)."""
     q: _Matrix
@@ -976,6 +978,8 @@ class Scenario:
         obsw: _ObswCallback | None = None,
         log: str | PathLike[str] | None = None,
         seed: int | None = None,
+        series: bool = True,
+        deterministic: bool = False,
     ) -> _RunResult:
         """Runs the scenario on the simulated facility with its reference run, in lockstep.
 
@@ -1006,9 +1010,14 @@ class Scenario:
                 balance of the HLS run and of the reference), one per channel per control
                 period.
             seed: seed of every noise source (an int in [0, 2**64)); ``None``: :attr:`seed`.
+            series: ``False``: return the summary only (no time series are kept; campaigns).
+            deterministic: zero the wall-clock fields of the summary (``timing``,
+                ``wall_time_s``), as ``orbhls run --deterministic``: the same scenario, method
+                and seed then give byte-identical ``summary_json``.
 
         Returns:
-            A ``dict`` (see :class:`_RunResult`): ``result["summary"]`` and the time series
+            A ``dict`` (see :class:`_RunResult`): ``result["summary"]``,
+            ``result["summary_json"]`` and, unless ``series=False``, the time series
             ``result["t"]``, ``result["q"]``, ... as NumPy arrays of ``steps`` rows.
 
         Raises:

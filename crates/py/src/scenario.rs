@@ -582,7 +582,8 @@ impl PyScenario {
     }
 
     /// Runs the scenario; see the stub for the arguments and the result.
-    #[pyo3(signature = (method = None, obsw = None, log = None, seed = None))]
+    #[pyo3(signature = (method = None, obsw = None, log = None, seed = None, series = true, deterministic = false))]
+    #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -590,6 +591,8 @@ impl PyScenario {
         obsw: Option<&Bound<'py, PyAny>>,
         log: Option<&Bound<'py, PyAny>>,
         seed: Option<&Bound<'py, PyAny>>,
+        series: bool,
+        deterministic: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let s = &*self.inner;
         let err = if self.from_dict { dict_err } else { sim_err };
@@ -627,20 +630,28 @@ impl PyScenario {
             method: Some(method),
             seed,
             mcap,
-            deterministic: false,
+            deterministic,
         };
+        let keep = series;
         let outcome = py.detach(|| {
             let runner = match callbacks {
                 Some((a, b)) => Runner::with_obsw(s, &opts, Box::new(a), Box::new(b)),
                 None => Runner::new(s, &opts),
             }?;
-            let mut series = Series::new(runner.steps(), n);
-            let summary = runner.run_with(|_| {}, |r| series.push(r))?;
-            let json = serde_json::to_string(&summary).map_err(|e| SimError::Output {
+            let mut series = Series::new(if keep { runner.steps() } else { 0 }, n);
+            let summary = runner.run_with(
+                |_| {},
+                |r| {
+                    if keep {
+                        series.push(r)
+                    }
+                },
+            )?;
+            let json = serde_json::to_string_pretty(&summary).map_err(|e| SimError::Output {
                 path: "summary".to_string(),
                 message: e.to_string(),
             })?;
-            Ok::<_, SimError>((json, series))
+            Ok::<_, SimError>((json + "\n", series))
         });
         let taken = slot.lock().unwrap_or_else(|p| p.into_inner()).take();
         if let Some((e, t, run)) = taken {
@@ -652,9 +663,12 @@ impl PyScenario {
         }
         let (json, series) = outcome.map_err(sim_err)?;
         let d = PyDict::new(py);
-        let summary = py.import("json")?.call_method1("loads", (json,))?;
+        let summary = py.import("json")?.call_method1("loads", (&json,))?;
         d.set_item("summary", summary)?;
-        series.into_dict(&d)?;
+        d.set_item("summary_json", json)?;
+        if keep {
+            series.into_dict(&d)?;
+        }
         Ok(d)
     }
 

@@ -4,6 +4,7 @@
 //! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N] [--deterministic]
 //! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json] [--deterministic]
 //! orbhls analyze SCENARIO.toml [--delays 0..12] [--at start|goal] [--friction viscous|tangent|none] [--json analysis.json]
+//! orbhls campaign run|replay|report ...   (the Python package's `python -m orbhls.campaign`)
 //! ```
 //!
 //! Exit codes: 0 success, 2 usage or configuration error, 1 run failure, 3 safety fault (the
@@ -11,6 +12,7 @@
 //! the MCAP log is complete up to it).
 #![forbid(unsafe_code)]
 
+use std::ffi::OsString;
 use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -96,6 +98,15 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Campaigns of runs (`run FILE --out DIR`, `replay DIR RUN_ID`, `report DIR`): handed to
+    /// the orbhls Python package, `python3 -m orbhls.campaign` (the interpreter is
+    /// `$ORBHLS_PYTHON` when set), which runs them on local cores or on a Dask cluster.
+    #[command(disable_help_flag = true)]
+    Campaign {
+        /// The arguments of `python3 -m orbhls.campaign` (`--help` for its own help).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
 }
 
 fn parse_delays(s: &str) -> Result<RangeInclusive<usize>, String> {
@@ -165,6 +176,7 @@ fn main() -> ExitCode {
             friction,
             json,
         } => analyze(&scenario, delays, at, friction, json).map(|()| false),
+        Command::Campaign { args } => return campaign(&args),
     };
     match result {
         Ok(false) => ExitCode::SUCCESS,
@@ -300,4 +312,25 @@ fn analyze(
         write_json(&p, &a)?;
     }
     Ok(())
+}
+
+/// Runs `python3 -m orbhls.campaign ARGS` and returns its exit code.
+fn campaign(args: &[OsString]) -> ExitCode {
+    let python = std::env::var_os("ORBHLS_PYTHON").unwrap_or_else(|| "python3".into());
+    let status = std::process::Command::new(&python)
+        .args(["-m", "orbhls.campaign"])
+        .args(args)
+        .status();
+    match status {
+        Ok(s) => ExitCode::from(s.code().map_or(1, |c| c.clamp(0, 255) as u8)),
+        Err(e) => {
+            eprintln!(
+                "error: `orbhls campaign` runs in the orbhls Python package, and `{}` could not \
+                 be started ({e}): install the package (`pip install 'orbhls[campaign]'`) and set \
+                 ORBHLS_PYTHON to its interpreter",
+                python.to_string_lossy()
+            );
+            ExitCode::from(2)
+        }
+    }
 }

@@ -19,14 +19,6 @@ pub enum ModelError {
         /// What the parser said.
         reason: String,
     },
-    /// A joint type that the model does not support.
-    #[error("joint '{joint}': unsupported joint type '{kind}' (supported: revolute, continuous, prismatic, fixed)")]
-    UnsupportedJoint {
-        /// The joint's name.
-        joint: String,
-        /// The URDF type.
-        kind: String,
-    },
     /// A movable joint with a `<mimic>` element: its coordinate would be tied to another
     /// joint's, which the model (one independent coordinate per joint) cannot represent.
     #[error("joint '{joint}': mimic joints are not supported (it mimics '{mimicked}', so its coordinate is not independent): make it fixed, or remove its <mimic> element to give it a coordinate of its own")]

@@ -213,7 +213,7 @@ pub(crate) fn vector_or_zeros(
 }
 
 /// An `r x c` matrix argument, row-major.
-fn matrix(obj: &Bound<'_, PyAny>, name: &str, r: usize, c: usize) -> PyResult<Vec<f64>> {
+pub(crate) fn matrix(obj: &Bound<'_, PyAny>, name: &str, r: usize, c: usize) -> PyResult<Vec<f64>> {
     if obj.is_none() {
         return Err(PyTypeError::new_err(format!(
             "{name}: expected an array of shape ({r}, {c}), got None"

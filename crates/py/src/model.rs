@@ -2,20 +2,19 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3};
 use orbhls_core::algorithms as alg;
 use orbhls_core::lp::{decouple, LpData};
 use orbhls_core::spatial::{Mat3, Se3, Vec3};
 use orbhls_core::{
     model_from_urdf_file, Data, Error, FrameId, Model, OrbitalBuilder, Root, Spacecraft,
 };
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::batch;
 use crate::convert::{
-    as_f64_array, bool_arg, core_err, dmat_out, f64_arg, force_out, mat6_out, path_arg,
-    pose_or_identity, pose_out, shape_str, str_arg, vec_out, vector, vector_or_zeros,
+    bool_arg, core_err, dmat_out, f64_arg, force_out, mat6_out, matrix, path_arg, pose_or_identity,
+    pose_out, str_arg, vec_out, vector, vector_or_zeros,
 };
 use crate::OrbhlsError;
 
@@ -133,19 +132,6 @@ impl PyModel {
     }
 }
 
-/// A 3x3 matrix argument (any array-like of shape (3, 3)).
-fn matrix3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Mat3> {
-    let a = as_f64_array(obj, name, "(3, 3)")?;
-    if a.shape() != [3, 3] {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected shape (3, 3), got {}",
-            shape_str(a.shape())
-        )));
-    }
-    let a = a.to_owned_array();
-    Ok(Mat3::from_fn(|i, j| a[[i, j]]))
-}
-
 #[pymethods]
 impl PyModel {
     /// Loads a URDF file.
@@ -215,7 +201,7 @@ impl PyModel {
         let path = path_arg(arm_urdf, "arm_urdf")?;
         let mass = f64_arg(mass, "mass")?;
         let com = vector(com, "com", 3)?;
-        let inertia = matrix3(inertia, "inertia")?;
+        let inertia = Mat3::from_row_slice(&matrix(inertia, "inertia", 3, 3)?);
         let mount = pose_or_identity(mount, "mount")?;
         let g = vector_or_zeros(gravity, "gravity", 3)?;
         let link = match spacecraft_link {

@@ -309,6 +309,21 @@ def test_summary_equals_the_cli_json(runs, short, tmp_path):
         assert_same(ours[key], cli[key], key)
 
 
+@pytest.mark.skipif(not CLI.is_file(), reason="the orbhls CLI is not built (target/release)")
+def test_summary_json_is_the_cli_file_byte_for_byte(short, tmp_path):
+    out = tmp_path / "run.json"
+    subprocess.run(
+        [CLI, "run", short.path, "--method", "m1", "--summary", out, "--deterministic"],
+        check=True,
+        capture_output=True,
+    )
+    ours = short.run("m1", series=False, deterministic=True)
+    assert set(ours) == {"summary", "summary_json"}
+    assert ours["summary_json"] == out.read_text()
+    assert ours["summary"]["wall_time_s"] == 0.0
+    assert ours["summary"]["timing"] == {"step_median_us": 0.0, "step_max_us": 0.0}
+
+
 def assert_same(a, b, where):
     """Equal JSON values, numbers to 1e-12 relative."""
     if isinstance(b, dict):
@@ -353,7 +368,8 @@ def test_series_shapes(runs, short):
         "ref_contact": (k,),
     }
     for r in runs.values():
-        assert set(r) == set(shapes) | {"summary"}
+        assert set(r) == set(shapes) | {"summary", "summary_json"}
+        assert json.loads(r["summary_json"]) == r["summary"]
         for name, shape in shapes.items():
             assert r[name].shape == shape, name
             want = np.bool_ if name.endswith("contact") else np.float64
@@ -423,7 +439,7 @@ def test_same_seed_gives_identical_series(short):
     a, b = short.run("p1", seed=7), short.run("p1", seed=7)
     c = short.run("p1", seed=8)
     assert a["summary"]["seed"] == 7
-    for name in set(a) - {"summary"}:
+    for name in set(a) - {"summary", "summary_json"}:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
     for key in set(a["summary"]) - TIMING_KEYS:
         assert a["summary"][key] == b["summary"][key], key
@@ -682,7 +698,7 @@ def test_from_dict_runs_as_the_file(short):
         short.nq,
     )
     a, b = s.run("p1"), short.run("p1")
-    for name in set(b) - {"summary"}:
+    for name in set(b) - {"summary", "summary_json"}:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
     for key in set(b["summary"]) - TIMING_KEYS - {"scenario"}:
         assert a["summary"][key] == b["summary"][key], key

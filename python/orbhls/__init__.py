@@ -24,6 +24,10 @@ Contents:
   ``orbhls`` command line's JSON) and the time series as NumPy arrays; ``obsw`` may be a
   Python callable ``(t, state) -> (f_b_hat, tau_hat)``; ``log`` writes the MCAP log.
   ``Scenario.from_dict(config, base_dir)`` builds one from a dict with the file's keys.
+* :class:`Campaign`: campaigns of scenario runs (Monte-Carlo dispersions and grid sweeps,
+  locally or on a Dask cluster; ``orbhls.campaign``, ``docs/campaigns.md``);
+  :class:`CampaignError`: a campaign file that cannot be run. Loaded on first use: they need
+  the ``campaign`` extra (``pip install orbhls[campaign]``) only to write results.
 * :class:`OrbhlsError`: errors reported by the core and the scenario runner (a
   ``ValueError``); :class:`ScenarioNotFoundError`: a scenario file that cannot be read (also
   a ``FileNotFoundError``).
@@ -32,6 +36,8 @@ Array arguments accept anything NumPy converts to ``float64`` (lists, tuples, in
 ``float32`` arrays). A wrong shape, a non-real dtype or a NaN raises ``ValueError`` or
 ``TypeError`` naming the argument and the expected shape.
 """
+
+from typing import Any
 
 from ._orbhls import (
     M1,
@@ -50,6 +56,8 @@ from ._orbhls import (
 )
 
 __all__ = [
+    "Campaign",
+    "CampaignError",
     "Hls",
     "M1",
     "M2",
@@ -64,3 +72,12 @@ __all__ = [
     "__version__",
     "loop_analysis",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """``Campaign`` and ``CampaignError``, imported from ``orbhls.campaign`` on first use."""
+    if name in ("Campaign", "CampaignError"):
+        from . import campaign
+
+        return getattr(campaign, name)
+    raise AttributeError(f"module 'orbhls' has no attribute {name!r}")

@@ -62,7 +62,8 @@ class Campaign:
 
     def __init__(self, spec: CampaignSpec) -> None:
         self.spec = spec
-        self._runs = plan(spec)
+        self._runs, scenarios = plan(spec)
+        self._built = {r.run_id: s for r, s in zip(self._runs, scenarios, strict=True)}
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike[str]) -> Campaign:
@@ -159,7 +160,7 @@ class Campaign:
         if client is not None:
             run_dask(client, todo, done, gone, retries)
         else:
-            run_local(todo, workers or os.cpu_count() or 1, done)
+            run_local(todo, workers or os.cpu_count() or 1, done, self._built)
         keys = list(self._runs[0].values) if self._runs else []
         table = dest.write_tables(dest.rows(self._runs, self.methods), keys)
         result = CampaignResult(

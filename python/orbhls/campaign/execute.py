@@ -9,7 +9,7 @@ only a lost worker makes Dask retry a task.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any, TypedDict
@@ -54,13 +54,14 @@ class Record(TypedDict):
     summary_json: str | None
 
 
-def run_task(task: Task) -> Record:
-    """Runs one task (a worker's function): builds the scenario, runs it with the summary
-    only, and classifies the outcome. Never raises for a run that fails: it becomes an
-    ``error`` record."""
+def run_task(task: Task, scenario: Scenario | None = None) -> Record:
+    """Runs one task (a worker's function): builds the scenario (unless given, built from
+    the same dict), runs it with the summary only, and classifies the outcome. Never raises
+    for a run that fails: it becomes an ``error`` record."""
     t0 = time.perf_counter()
     try:
-        scenario = Scenario.from_dict(task.scenario, task.base_dir)
+        if scenario is None:
+            scenario = Scenario.from_dict(task.scenario, task.base_dir)
         t0 = time.perf_counter()
         result = scenario.run(method=task.method, log=task.log, series=False)
     except Exception as e:  # every failure of a run is a result
@@ -91,11 +92,18 @@ OnLost = Callable[[Task, BaseException], None]
 """Called with a task that could not be completed (its worker lost past the retries)."""
 
 
-def run_local(tasks: Iterable[Task], workers: int, on_done: OnDone) -> None:
+def run_local(
+    tasks: Iterable[Task],
+    workers: int,
+    on_done: OnDone,
+    built: Mapping[str, Scenario] | None = None,
+) -> None:
     """Runs the tasks on ``workers`` threads of this process; ``on_done`` gets each record
-    as it completes."""
+    as it completes; ``built`` maps run ids to their scenarios already built (a scenario is
+    immutable and may run on several threads at once)."""
+    built = built or {}
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="orbhls-run") as pool:
-        futures = [pool.submit(run_task, t) for t in tasks]
+        futures = [pool.submit(run_task, t, built.get(t.run_id)) for t in tasks]
         for f in as_completed(futures):
             on_done(f.result())
 

@@ -161,9 +161,15 @@ def _concrete(
     return Run(run_id(index), index, index // spec.runs, index % spec.runs, seed, values, config)
 
 
-def plan(spec: CampaignSpec) -> list[Run]:
+def plan(spec: CampaignSpec) -> tuple[list[Run], list[Scenario]]:
     """Every concrete run of the campaign, in index order, each checked by the scenario's
     validation, and the campaign's methods checked against the scenario's.
+
+    Returns
+    -------
+    runs : list of Run
+    scenarios : list of orbhls.Scenario
+        Each run's scenario as built by the check (for local runs: built once).
 
     Raises
     ------
@@ -177,12 +183,13 @@ def plan(spec: CampaignSpec) -> list[Run]:
     _check_methods(spec, _check(base, spec.scenario.parent))
     draws = [sample(spec.seed, k, spec.dispersions) for k in range(spec.runs)]
     runs: list[Run] = []
+    scenarios: list[Scenario] = []
     for c, cell in enumerate(_cells(spec)):
         for k in range(spec.runs):
             run = _concrete(spec, base, c * spec.runs + k, draws[k], cell)
             try:
-                Scenario.from_dict(run.scenario, spec.scenario.parent)
+                scenarios.append(Scenario.from_dict(run.scenario, spec.scenario.parent))
             except OrbhlsError as e:
                 raise _culprit(spec, base, run, e) from None
             runs.append(run)
-    return runs
+    return runs, scenarios

@@ -1,0 +1,98 @@
+"""Campaign benchmark (not a test): the overhead of a campaign per run, and runs per second
+with one and two local workers.
+
+* Overhead: the wall time of ``Campaign.from_toml(...).run(out, workers=1)`` (planning,
+  validation, the concrete scenario files, the per-run records and the tables included)
+  against the same runs done directly, ``Scenario.run(method, series=False)`` on scenarios
+  built beforehand, one after the other. Target: below 5 %.
+* Throughput: run-methods per second with ``workers=1`` and ``workers=2``. Target: a
+  speed-up of at least 1.8 (on a machine with two free cores).
+
+Medians over the repetitions. Usage::
+
+    python benches/campaign.py [--runs 4] [--duration 1.0] [--repeat 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import orbhls
+
+SCENARIO = Path(__file__).resolve().parents[1] / "assets" / "scenarios" / "scenario1_lwr4.toml"
+
+
+def campaign_file(folder: Path, runs: int, duration: float) -> Path:
+    """A Monte-Carlo campaign on scenario 1 with methods m1 and p1."""
+    path = folder / "bench.toml"
+    path.write_text(
+        f'description = "campaign benchmark"\nscenario = "{SCENARIO}"\nmethods = ["m1", "p1"]\n'
+        f"runs = {runs}\nseed = 7\n[overrides]\nduration = {duration}\n"
+        '[[dispersion]]\nkey = "facility.errors.mass"\ndist = "uniform"\nlow = 0.0\nhigh = 0.05\n'
+        '[[dispersion]]\nkey = "sensors.command_delay"\ndist = "choice"\nvalues = [0, 1, 2]\n',
+        encoding="utf-8",
+    )
+    return path
+
+
+def direct(path: Path) -> float:
+    """Wall time of the campaign's runs done directly, one after the other (s)."""
+    campaign = orbhls.Campaign.from_toml(path)
+    base = str(campaign.spec.scenario.parent)
+    scenarios = [orbhls.Scenario.from_dict(r.scenario, base) for r in campaign.runs()]
+    t0 = time.perf_counter()
+    for s in scenarios:
+        for m in campaign.methods:
+            s.run(method=m, series=False)
+    return time.perf_counter() - t0
+
+
+def through_campaign(path: Path, workers: int) -> float:
+    """Wall time of the whole campaign into a fresh folder (s)."""
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        orbhls.Campaign.from_toml(path).run(Path(out) / "out", workers=workers)
+        return time.perf_counter() - t0
+
+
+def main() -> None:
+    """Runs the benchmark and prints the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=4, help="Monte-Carlo draws (each with m1 and p1)")
+    ap.add_argument("--duration", type=float, default=1.0, help="simulated seconds per run")
+    ap.add_argument("--repeat", type=int, default=3, help="repetitions (medians)")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        path = campaign_file(Path(tmp), args.runs, args.duration)
+        n = args.runs * 2
+        times: dict[str, list[float]] = {"direct": [], "w1": [], "w2": []}
+        for _ in range(args.repeat):
+            times["direct"].append(direct(path))
+            times["w1"].append(through_campaign(path, 1))
+            times["w2"].append(through_campaign(path, 2))
+    med = {k: statistics.median(v) for k, v in times.items()}
+    overhead = med["w1"] / med["direct"] - 1.0
+    speedup = med["w1"] / med["w2"]
+    print(
+        f"scenario1_lwr4, {args.duration} s simulated, {n} run-methods (m1, p1), median of {args.repeat}, {os.cpu_count()} cores"
+    )
+    print(f"{'':28} {'wall (s)':>9} {'per run (ms)':>13} {'runs/s':>8}")
+    for key, label in (
+        ("direct", "direct Scenario.run"),
+        ("w1", "campaign, 1 worker"),
+        ("w2", "campaign, 2 workers"),
+    ):
+        print(f"{label:28} {med[key]:9.3f} {1e3 * med[key] / n:13.1f} {n / med[key]:8.2f}")
+    print(
+        f"campaign overhead per run (1 worker vs direct): {100 * overhead:+.1f} %  (target < 5 %)"
+    )
+    print(f"speed-up, 2 workers vs 1: {speedup:.2f}x  (target >= 1.8x)")
+
+
+if __name__ == "__main__":
+    main()

@@ -500,3 +500,9 @@ def test_a_dask_cluster_gives_the_local_table(local, tmp_path, dask_client):
     assert result.ran == 12
     assert len(dask_client.scheduler_info()["workers"]) == 2
     assert comparable(result.table).equals(comparable(two.table))
+    # The command line on the same cluster, by the scheduler's address.
+    proc = cli("run", path, "--out", tmp_path / "cli", "--scheduler", dask_client.scheduler.address)
+    assert proc.returncode == 0, proc.stderr
+    assert comparable(pq.read_table(tmp_path / "cli" / "results.parquet")).equals(
+        comparable(two.table)
+    )

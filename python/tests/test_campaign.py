@@ -477,7 +477,7 @@ def test_import_orbhls_needs_neither_pyarrow_nor_dask(tmp_path):
 # ---------------------------------------------------------------------------------- Dask
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def dask_client():
     """A real LocalCluster: two worker processes, one thread each, on the loopback."""
     distributed = pytest.importorskip("distributed")
@@ -506,3 +506,37 @@ def test_a_dask_cluster_gives_the_local_table(local, tmp_path, dask_client):
     assert comparable(pq.read_table(tmp_path / "cli" / "results.parquet")).equals(
         comparable(two.table)
     )
+
+
+def test_a_run_whose_worker_is_lost_is_retried(local, tmp_path, dask_client):
+    from orbhls.campaign.execute import run_dask, run_task
+    from orbhls.campaign.results import OutDir
+
+    path, out2, _ = local
+    marker = tmp_path / "killed"
+
+    def dies_once(task):
+        # The first attempt at r000001.m1 kills its worker process mid-run.
+        if task.run_id == "r000001" and task.method == "m1" and not marker.exists():
+            marker.write_text("x")
+            os._exit(1)
+        return run_task(task)
+
+    campaign = Campaign.from_toml(path)
+    tasks = [
+        t for t in campaign.tasks(OutDir(tmp_path / "none")) if t.run_id in ("r000000", "r000001")
+    ]
+    done, lost = [], []
+    with ThreadPoolExecutor(1) as pool:
+        pool.submit(
+            run_dask, dask_client, tasks, done.append, lambda t, e: lost.append(t), 2, dies_once
+        ).result(timeout=120)
+    assert marker.exists() and lost == []
+    assert sorted((r["run_id"], r["method"]) for r in done) == [
+        (r, m) for r in ("r000000", "r000001") for m in ("m1", "p1")
+    ]
+    for r in done:
+        assert r["status"] == "ok"
+        assert zero_timing(r["summary_json"]) == zero_timing(
+            (out2 / "runs" / f"{r['run_id']}.{r['method']}.json").read_text()
+        )

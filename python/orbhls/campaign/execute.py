@@ -109,16 +109,22 @@ def run_local(
 
 
 def run_dask(
-    client: Any, tasks: list[Task], on_done: OnDone, on_lost: OnLost, retries: int = 3
+    client: Any,
+    tasks: list[Task],
+    on_done: OnDone,
+    on_lost: OnLost,
+    retries: int = 3,
+    fn: Callable[[Task], Record] = run_task,
 ) -> None:
     """Runs the tasks on the cluster of a ``dask.distributed.Client``; results come back
     to this process as they complete (``on_done``); a task whose worker was lost is
-    retried up to ``retries`` times, then given to ``on_lost``."""
+    retried up to ``retries`` times, then given to ``on_lost``. ``fn`` is what a worker
+    calls (:func:`run_task`)."""
     from distributed import as_completed as dask_completed
 
     if not tasks:
         return
-    futures = client.map(run_task, tasks, retries=retries, pure=False)
+    futures = client.map(fn, tasks, retries=retries, pure=False)
     by_key = {f.key: t for f, t in zip(futures, tasks, strict=True)}
     for f in dask_completed(futures):
         try:

@@ -37,7 +37,7 @@ Array arguments accept anything NumPy converts to ``float64`` (lists, tuples, in
 ``TypeError`` naming the argument and the expected shape.
 """
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ._orbhls import (
     M1,
@@ -54,6 +54,9 @@ from ._orbhls import (
     __version__,
     loop_analysis,
 )
+
+if TYPE_CHECKING:
+    from .campaign import Campaign, CampaignError
 
 __all__ = [
     "Campaign",

@@ -120,6 +120,25 @@ def test_runs_are_the_grid_times_the_draws_with_common_random_numbers(local):
     assert len({r.seed for r in runs[:3]}) == 3
 
 
+def test_overrides_take_dotted_keys_and_nested_tables(tmp_path):
+    body = (
+        '"obsw.q_goal.3" = -0.5\n"push.1.start" = 0.2\n[overrides.facility.errors]\nmass = 0.04\n'
+        "[overrides.hls]\n" + GRID
+    )
+    run = Campaign.from_toml(write_campaign(tmp_path, body, runs=None)).runs()[0]
+    base = orbhls.Scenario.from_toml(SCENARIO)
+    assert base.duration == 14.0 and run.scenario["duration"] == 0.3
+    assert run.scenario["obsw"]["q_goal"][3] == -0.5 and run.scenario["obsw"]["q_goal"][2] == 0.3
+    assert run.scenario["push"][1]["start"] == 0.2 and run.scenario["push"][0]["start"] == 8.0
+    assert run.scenario["facility"]["errors"] == {
+        "mass": 0.04,
+        "com": 0.02,
+        "inertia": 0.05,
+        "gravity": 0.003,
+    }
+    assert "hls" not in run.scenario
+
+
 def test_draws_depend_on_the_master_seed_and_the_index_alone(tmp_path):
     few = Campaign.from_toml(write_campaign(tmp_path / "a", DISPERSIONS, runs=3)).runs()
     many = Campaign.from_toml(write_campaign(tmp_path / "b", DISPERSIONS, runs=8)).runs()

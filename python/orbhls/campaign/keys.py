@@ -76,11 +76,11 @@ def set_path(config: dict[str, Any], key: str, value: Any) -> None:
 def flatten_table(table: dict[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
     """The leaves of a nested table as ``(dotted key, value)`` pairs, in order: tables are
     descended into (so that ``[overrides.facility.errors]`` changes only the keys it
-    gives); lists and scalars are leaves."""
+    gives, and an empty table changes nothing); lists and scalars are leaves."""
     out: list[tuple[str, Any]] = []
     for k, v in table.items():
         key = f"{prefix}{k}"
-        if isinstance(v, dict) and v:
+        if isinstance(v, dict):
             out.extend(flatten_table(v, key + "."))
         else:
             out.append((key, v))

@@ -40,24 +40,25 @@ def campaign_file(folder: Path, runs: int, duration: float) -> Path:
     return path
 
 
-def direct(path: Path) -> float:
-    """Wall time of the campaign's runs done directly, one after the other (s)."""
+def direct(path: Path) -> tuple[float, float]:
+    """Wall and CPU time of the campaign's runs done directly, one after the other (s)."""
     campaign = orbhls.Campaign.from_toml(path)
     base = str(campaign.spec.scenario.parent)
     scenarios = [orbhls.Scenario.from_dict(r.scenario, base) for r in campaign.runs()]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for s in scenarios:
         for m in campaign.methods:
             s.run(method=m, series=False)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
-def through_campaign(path: Path, workers: int) -> float:
-    """Wall time of the whole campaign into a fresh folder (s)."""
+def through_campaign(path: Path, workers: int) -> tuple[float, float]:
+    """Wall and CPU time (every thread of the process) of the whole campaign into a fresh
+    folder (s)."""
     with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         orbhls.Campaign.from_toml(path).run(Path(out) / "out", workers=workers)
-        return time.perf_counter() - t0
+        return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:
@@ -70,28 +71,40 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = campaign_file(Path(tmp), args.runs, args.duration)
         n = args.runs * 2
-        times: dict[str, list[float]] = {"direct": [], "w1": [], "w2": []}
+        wall: dict[str, list[float]] = {"direct": [], "w1": [], "w2": []}
+        cpu: dict[str, list[float]] = {"direct": [], "w1": [], "w2": []}
         for _ in range(args.repeat):
-            times["direct"].append(direct(path))
-            times["w1"].append(through_campaign(path, 1))
-            times["w2"].append(through_campaign(path, 2))
-    med = {k: statistics.median(v) for k, v in times.items()}
-    overhead = med["w1"] / med["direct"] - 1.0
-    speedup = med["w1"] / med["w2"]
+            for key, fn in (
+                ("direct", lambda: direct(path)),
+                ("w1", lambda: through_campaign(path, 1)),
+                ("w2", lambda: through_campaign(path, 2)),
+            ):
+                w, c = fn()
+                wall[key].append(w)
+                cpu[key].append(c)
+    med = {k: statistics.median(v) for k, v in wall.items()}
+    med_cpu = {k: statistics.median(v) for k, v in cpu.items()}
     print(
         f"scenario1_lwr4, {args.duration} s simulated, {n} run-methods (m1, p1), median of {args.repeat}, {os.cpu_count()} cores"
     )
-    print(f"{'':28} {'wall (s)':>9} {'per run (ms)':>13} {'runs/s':>8}")
+    print(
+        f"{'':24} {'wall (s)':>9} {'wall/run (ms)':>14} {'runs/s':>7} {'CPU (s)':>8} {'CPU/run (ms)':>13}"
+    )
     for key, label in (
         ("direct", "direct Scenario.run"),
         ("w1", "campaign, 1 worker"),
         ("w2", "campaign, 2 workers"),
     ):
-        print(f"{label:28} {med[key]:9.3f} {1e3 * med[key] / n:13.1f} {n / med[key]:8.2f}")
+        print(
+            f"{label:24} {med[key]:9.3f} {1e3 * med[key] / n:14.1f} {n / med[key]:7.2f} "
+            f"{med_cpu[key]:8.3f} {1e3 * med_cpu[key] / n:13.1f}"
+        )
     print(
-        f"campaign overhead per run (1 worker vs direct): {100 * overhead:+.1f} %  (target < 5 %)"
+        f"campaign overhead per run, 1 worker vs direct: wall {100 * (med['w1'] / med['direct'] - 1):+.1f} %, CPU {100 * (med_cpu['w1'] / med_cpu['direct'] - 1):+.1f} %  (target < 5 %)"
     )
-    print(f"speed-up, 2 workers vs 1: {speedup:.2f}x  (target >= 1.8x)")
+    print(
+        f"speed-up, 2 workers vs 1 (wall): {med['w1'] / med['w2']:.2f}x  (target >= 1.8x, with two free cores)"
+    )
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import os
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -75,7 +76,7 @@ def _absolute_paths(config: dict[str, Any], base_dir: Path) -> None:
         table, name = key.split(".")
         sub = config.get(table)
         if isinstance(sub, dict) and isinstance(sub.get(name), str):
-            sub[name] = str((base_dir / sub[name]).resolve())
+            sub[name] = os.path.abspath(base_dir / sub[name])
 
 
 def _apply(spec: CampaignSpec, config: dict[str, Any], where: str, key: str, value: Any) -> None:
@@ -91,23 +92,32 @@ def _check(config: dict[str, Any], base_dir: Path) -> Scenario:
     return Scenario.from_dict(full, base_dir)
 
 
-def _base(spec: CampaignSpec) -> dict[str, Any]:
+def _base(spec: CampaignSpec) -> tuple[dict[str, Any], Scenario]:
     try:
-        base = tomllib.loads(spec.scenario.read_text(encoding="utf-8"))
+        raw = tomllib.loads(spec.scenario.read_text(encoding="utf-8"))
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise spec.error(f"scenario {spec.scenario}: cannot be read: {e}") from None
-    base.setdefault("name", spec.scenario.stem)
+    raw.setdefault("name", spec.scenario.stem)
+    base = copy.deepcopy(raw)
+    overrides = flatten_table(spec.overrides)
+    for key, value in overrides:
+        _apply(spec, base, "[overrides]", key, value)
     try:
-        _check(base, spec.scenario.parent)
+        return base, _check(base, spec.scenario.parent)
+    except OrbhlsError:
+        pass
+    # Which override (or the base scenario itself) is refused: one at a time.
+    try:
+        _check(raw, spec.scenario.parent)
     except OrbhlsError as e:
         raise spec.error(f"scenario {spec.scenario}: {e}") from None
-    for key, value in flatten_table(spec.overrides):
-        _apply(spec, base, "[overrides]", key, value)
+    for key, value in overrides:
+        set_path(raw, key, value)
         try:
-            _check(base, spec.scenario.parent)
+            _check(raw, spec.scenario.parent)
         except OrbhlsError as e:
             raise spec.error(f'[overrides] key "{key}": {e}') from None
-    return base
+    raise AssertionError("unreachable: the overrides are refused together but not one at a time")
 
 
 def _check_methods(spec: CampaignSpec, scenario: Scenario) -> None:
@@ -179,8 +189,8 @@ def plan(spec: CampaignSpec) -> tuple[list[Run], list[Scenario]]:
         range), or a method is not valid on the scenario. The message names the campaign
         file and the key, with the scenario's message.
     """
-    base = _base(spec)
-    _check_methods(spec, _check(base, spec.scenario.parent))
+    base, scenario = _base(spec)
+    _check_methods(spec, scenario)
     draws = [sample(spec.seed, k, spec.dispersions) for k in range(spec.runs)]
     runs: list[Run] = []
     scenarios: list[Scenario] = []

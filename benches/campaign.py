@@ -8,7 +8,7 @@ with one and two local workers.
 * Throughput: run-methods per second with ``workers=1`` and ``workers=2``. Target: a
   speed-up of at least 1.8 (on a machine with two free cores).
 
-Medians over the repetitions. Usage::
+Medians over the repetitions (and the minima, less sensitive to other load on the machine). Usage::
 
     python benches/campaign.py [--runs 4] [--duration 1.0] [--repeat 3]
 """
@@ -99,6 +99,12 @@ def main() -> None:
             f"{label:24} {med[key]:9.3f} {1e3 * med[key] / n:14.1f} {n / med[key]:7.2f} "
             f"{med_cpu[key]:8.3f} {1e3 * med_cpu[key] / n:13.1f}"
         )
+    low = {k: min(v) for k, v in wall.items()}
+    print(
+        f"minima (wall, s): direct {low['direct']:.3f}, 1 worker {low['w1']:.3f}, "
+        f"2 workers {low['w2']:.3f}: overhead {100 * (low['w1'] / low['direct'] - 1):+.1f} %, "
+        f"speed-up {low['w1'] / low['w2']:.2f}x"
+    )
     print(
         f"campaign overhead per run, 1 worker vs direct: wall {100 * (med['w1'] / med['direct'] - 1):+.1f} %, CPU {100 * (med_cpu['w1'] / med_cpu['direct'] - 1):+.1f} %  (target < 5 %)"
     )

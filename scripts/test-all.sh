@@ -55,9 +55,23 @@ python3 -m venv "$venv"
 step "Python example: an HLS loop with the user's OBSW"
 MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"
 
-step "Python lint: ruff check and ruff format --check (python/, scripts/)"
-"$venv/bin/ruff" check python scripts
-"$venv/bin/ruff" format --check python scripts
+step "campaign: the shipped campaign through orbhls campaign run, replay and report"
+cdir="$(mktemp -d)"
+export ORBHLS_PYTHON="$venv/bin/python"
+target/release/orbhls campaign run assets/campaigns/scenario1_errors_delays.toml --out "$cdir/c"
+target/release/orbhls campaign replay "$cdir/c" r000013 --method p1 --summary "$cdir/r13.json"
+target/release/orbhls campaign report "$cdir/c" --out "$cdir/report" \
+  --replay-dir campaign-out/scenario1_errors_delays
+if ! diff -u docs/campaigns/report.md "$cdir/report/report.md"; then
+  echo "docs/campaigns/report.md is not what the code gives now: run" \
+    "python3 scripts/make_campaign_report.py and commit docs/campaigns/" >&2
+  exit 1
+fi
+echo "campaign report: docs/campaigns/report.md is up to date"
+
+step "Python lint: ruff check and ruff format --check (python/, scripts/, benches/campaign.py)"
+"$venv/bin/ruff" check python scripts benches/campaign.py
+"$venv/bin/ruff" format --check python scripts benches/campaign.py
 
 step "validation report: a fresh full run against docs/validation.md"
 fresh="$(mktemp -d)"

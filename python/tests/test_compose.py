@@ -147,7 +147,12 @@ GOOD = {"mass": MASS, "com": COM, "inertia": INERTIA}
         ("inertia", np.diag([47.5, -34.9, 46.2]), orbhls.OrbhlsError, r"inertia.*positive def"),
         ("inertia", INERTIA + np.triu(np.ones((3, 3)), 1), orbhls.OrbhlsError, r"inertia.*symm"),
         ("inertia", np.diag([1.0, 1.0, 3.0]), orbhls.OrbhlsError, r"inertia.*triangle"),
-        ("inertia", np.diag([1.0, np.nan, 1.0]), ValueError, r"^inertia: non-finite value nan at index \(1, 1\)"),
+        (
+            "inertia",
+            np.diag([1.0, np.nan, 1.0]),
+            ValueError,
+            r"^inertia: non-finite value nan at index \(1, 1\)",
+        ),
         ("inertia", np.ones(3), ValueError, r"^inertia: expected shape \(3, 3\), got \(3,\)"),
         ("inertia", "diag", TypeError, r"^inertia: expected an array of real numbers"),
         ("mount", np.eye(3), ValueError, r"^mount: expected shape \(4, 4\), got \(3, 3\)"),

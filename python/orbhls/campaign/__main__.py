@@ -4,7 +4,7 @@ Usage::
 
     orbhls campaign run FILE --out DIR [--workers N] [--scheduler ADDRESS] [--logs]
     orbhls campaign replay DIR RUN_ID [--method M] [--summary F] [--out run.mcap]
-    orbhls campaign report DIR
+    orbhls campaign report DIR [--out REPORT_DIR] [--replay-dir NAME]
 
 Exit codes: 0 done; 2 a campaign-file error (or bad arguments); 1 any other failure (an
 output folder holding another campaign, runs lost, a replay whose summary differs).
@@ -42,6 +42,12 @@ def _parser() -> argparse.ArgumentParser:
     p_replay.add_argument("--out", type=Path, default=None, help="write the MCAP log here")
     rep = sub.add_parser("report", help="write the report of a campaign folder")
     rep.add_argument("dir", type=Path)
+    rep.add_argument(
+        "--out", type=Path, default=None, help="where report.md and report/ go (default: DIR)"
+    )
+    rep.add_argument(
+        "--replay-dir", default=None, help="the folder the replay commands name (default: DIR)"
+    )
     return p
 
 
@@ -107,7 +113,8 @@ def _replay(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace) -> int:
     from .report import write_report
 
-    write_report(args.dir)
+    path = write_report(args.dir, out=args.out, replay_dir=args.replay_dir)
+    print(f"wrote {path}", file=sys.stderr)
     return 0
 
 

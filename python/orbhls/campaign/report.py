@@ -58,6 +58,21 @@ class Table:
             return np.full(len(self), np.nan)
         return np.array([np.nan if v is None else float(v) for v in c], dtype=float)
 
+    def labels(self, name: str) -> list[str] | None:
+        """The sorted values of a text parameter (e.g. a grid over ``hls.compensation``);
+        ``None`` for a numeric one."""
+        c = self.columns[name]
+        if all(isinstance(v, int | float) and not isinstance(v, bool) for v in c):
+            return None
+        return sorted({str(v) for v in c})
+
+    def param(self, name: str, labels: list[str] | None) -> np.ndarray:
+        """A parameter column as positions: its numbers, or the index of each text value in
+        ``labels``."""
+        if labels is None:
+            return self.num(name)
+        return np.array([labels.index(str(v)) for v in self.columns[name]], dtype=float)
+
     def where(self, mask: np.ndarray) -> Table:
         """The rows where ``mask`` holds."""
         return Table({k: v[mask] for k, v in self.columns.items()})
@@ -174,11 +189,12 @@ def _histograms(fig_: _Figures, ok: Table, methods: list[str]) -> str:
 
 def _against(fig_: _Figures, ok: Table, methods: list[str], key: str, discrete: bool) -> str:
     plt = fig_.plt
+    labels = ok.labels(key)
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.0))
     for ax, (col, label, unit) in zip(axes.flat, FIDELITY, strict=True):
         for i, m in enumerate(methods):
             sub = ok.where(ok.col("method") == m)
-            x, y = sub.num(key), sub.num(col)
+            x, y = sub.param(key, labels), sub.num(col)
             if discrete and len(x):
                 levels = np.unique(x[np.isfinite(x)])
                 offset = (i - (len(methods) - 1) / 2) * 0.08 * _spacing(levels)
@@ -186,6 +202,8 @@ def _against(fig_: _Figures, ok: Table, methods: list[str], key: str, discrete: 
             ax.scatter(x, y, s=12, alpha=0.7, color=COLORS[i % len(COLORS)], label=m)
         if not isinstance(_log_bins(ok.num(col)), int):
             ax.set_yscale("log")
+        if labels is not None:
+            ax.set_xticks(np.arange(len(labels)), labels)
         ax.set_xlabel(key)
         ax.set_ylabel(f"{label} ({unit})")
         ax.legend()
@@ -219,8 +237,10 @@ def _failure_rates(
     """The failure rate per bin of ``key`` and method: a table and a figure."""
     plt = fig_.plt
     failed = table.col("status") != "ok"
-    x = table.num(key)
-    groups = _bins_of(x, discrete)
+    labels = table.labels(key)
+    groups = _bins_of(table.param(key, labels), discrete or labels is not None)
+    if labels is not None:
+        groups = [(labels[int(float(name))], g) for name, g in groups]
     rows = []
     fig, ax = plt.subplots(figsize=(6.0, 3.2))
     width = 0.8 / max(len(methods), 1)
@@ -286,7 +306,7 @@ def _worst(table: Table, methods: list[str], keys: list[str], replay_dir: str) -
         for i in order:
             rid = sub.col("run_id")[i]
             rows.append(
-                [rid, sub.col("status")[i], y[i], *[sub.num(k)[i] for k in keys],
+                [rid, sub.col("status")[i], y[i], *[sub.col(k)[i] for k in keys],
                  f"`orbhls campaign replay {replay_dir} {rid} --method {m} --out {rid}_{m}.mcap`"]
             )  # fmt: skip
         parts.append(f"**{m}**\n\n" + _md_table(["run", "status", col, *keys, "replay"], rows))

@@ -206,6 +206,12 @@ impl Environment {
         (w, status)
     }
 
+    /// True when the environment may act on the tool at `t` (a structure, or a push active
+    /// at `t`); otherwise its wrench is zero wherever the tool is.
+    pub fn acts_at(&self, t: f64) -> bool {
+        self.has_structure() || self.pushes.iter().any(|p| p.active(t))
+    }
+
     /// True when the environment can only act through pushes at `t` (no structure).
     pub fn has_structure(&self) -> bool {
         self.structure != Structure::None

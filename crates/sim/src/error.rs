@@ -30,6 +30,22 @@ pub enum SimError {
         /// What diverged.
         what: String,
     },
+    /// The adaptive integrator's error estimate is not finite even with the control period
+    /// halved `halvings` times (the dynamics diverge).
+    #[error(
+        "at t = {t:.6} s: the integration error estimate ({estimate}) is not finite with the \
+         control period halved {halvings} times (the integrator's bound; tolerance {tolerance:e})"
+    )]
+    Tolerance {
+        /// Simulated start of the step that failed.
+        t: f64,
+        /// The tolerance (the scenario's `tolerance`).
+        tolerance: f64,
+        /// The error estimate of the smallest step.
+        estimate: f64,
+        /// The bound on the halvings.
+        halvings: u32,
+    },
     /// Writing a log or summary failed.
     #[error("{path}: {message}")]
     Output {

@@ -7,6 +7,7 @@ use orbhls_core::{Force, Model, Motion, OrbitalRobot, OrbitalState, Se3};
 use crate::contact::{ContactStatus, Environment};
 use crate::energy::kinetic_energy;
 use crate::error::{Result, SimError};
+use crate::integrator::{IntegratorStats, Scheme};
 use crate::obsw::{Obsw, ObswOutput};
 use crate::plant::{Actuation, Arm, Friction, ImpedanceVehicle, Plant};
 
@@ -23,7 +24,7 @@ pub struct Reference {
 
 impl Reference {
     /// The reference for the floating `orbital` model (its gravity is ignored) starting at
-    /// `(q0, qd0, g_b0, v_b0)`, with `substeps` integration steps per control period.
+    /// `(q0, qd0, g_b0, v_b0)`, integrated by `scheme`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         orbital: &Model,
@@ -33,7 +34,7 @@ impl Reference {
         qd0: &[f64],
         g_b0: &Se3,
         v_b0: &Motion,
-        substeps: usize,
+        scheme: Scheme,
     ) -> orbhls_core::Result<Self> {
         let mut robot = OrbitalRobot::new(orbital, ee_frame)?;
         robot.configure(q0)?.with_base_twist(g_b0, v_b0, qd0)?;
@@ -41,7 +42,7 @@ impl Reference {
         let n = model.nq();
         let arm = Arm::new(model, robot.ee_frame(), Friction::none(n));
         Ok(Self {
-            robot: ImpedanceVehicle::new(arm, *g_b0, v_b0, q0, qd0, substeps),
+            robot: ImpedanceVehicle::new(arm, *g_b0, v_b0, q0, qd0, scheme),
             obsw,
             out: ObswOutput::new(n),
             act: Actuation::new(n, *g_b0),
@@ -97,6 +98,10 @@ impl Reference {
     pub fn kinetic_energy(&mut self) -> orbhls_core::Result<f64> {
         let mu = self.orbital.state().mu;
         kinetic_energy(&mut self.orbital, self.robot.q(), &mu, self.robot.qd())
+    }
+    /// The integration work so far.
+    pub fn integrator_stats(&self) -> IntegratorStats {
+        self.robot.integrator_stats()
     }
     /// The orbital model (no gravity).
     pub fn model(&self) -> &Model {

@@ -26,6 +26,7 @@ use orbhls_core::{Force, OrbitalRobot};
 use crate::contact::Environment;
 use crate::energy::{kinetic_energy, EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
+use crate::integrator::IntegratorStats;
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
@@ -148,7 +149,7 @@ impl Runner {
             &qd0,
             &g_b0,
             &v_b0,
-            c.substeps,
+            c.scheme(),
         )
         .map_err(core_at(0.0))?;
         let log = match &opts.mcap {
@@ -201,6 +202,14 @@ impl Runner {
     /// Number of control periods.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+
+    /// The integration work so far of the facility plant and of the reference run.
+    pub fn integrator_stats(&self) -> (IntegratorStats, IntegratorStats) {
+        (
+            self.plant.integrator_stats(),
+            self.reference.integrator_stats(),
+        )
     }
 
     /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed supervised step.

@@ -17,10 +17,15 @@ use orbhls_core::algorithms::{kinetic_energy, momentum, potential_energy, rnea};
 use orbhls_core::spatial::Vec3;
 use orbhls_core::{Data, Model, Motion, Root, Se3};
 use orbhls_sim::contact::{ContactModel, Environment, Structure};
+use orbhls_sim::integrator::Scheme;
 use orbhls_sim::plant::{
     perturbed, Actuation, AdmittanceVehicle, Arm, FixedBase, Friction, ImpedanceVehicle,
     ModelErrors, Plant, ServoParams,
 };
+
+/// The fixed-step RKMK4 at 4 and 1 sub-steps per period.
+const RK4: Scheme = Scheme::Rkmk4 { substeps: 4 };
+const RK1: Scheme = Scheme::Rkmk4 { substeps: 1 };
 
 const Q0: [f64; 7] = [0.3, 0.6, -0.4, -1.1, 0.5, 0.7, -0.2];
 const QD0: [f64; 7] = [0.8, -0.5, 0.6, 0.7, -1.0, 1.2, 2.0];
@@ -61,7 +66,7 @@ fn advance(p: &mut dyn Plant, steps: usize, dt: f64, cmd: &Actuation) {
 fn fixed_base_conserves_energy_without_friction_and_input() {
     for gravity in [Vec3::zeros(), Vec3::new(0.0, 0.0, -9.81)] {
         let model = lwr4(Root::Fixed).with_gravity(gravity).unwrap();
-        let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, 4);
+        let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, RK4);
         let e0 = energy(&model, &Q0, &QD0, &Se3::identity());
         advance(&mut p, 1000, 1e-3, &Actuation::new(7, Se3::identity()));
         let e1 = energy(&model, p.q(), p.qd(), &Se3::identity());
@@ -87,7 +92,7 @@ fn impedance_vehicle_conserves_energy_and_momentum_map_in_free_fall() {
     let model = edit.build().unwrap();
     let g0 = Se3::from_xyz_rpy([0.1, -0.2, 1.0], [0.2, -0.1, 0.4]);
     let v0 = Motion::new(Vec3::new(0.05, -0.02, 0.01), Vec3::new(0.1, 0.2, -0.1));
-    let mut p = ImpedanceVehicle::new(arm(model.clone()), g0, &v0, &Q0, &QD0, 4);
+    let mut p = ImpedanceVehicle::new(arm(model.clone()), g0, &v0, &Q0, &QD0, RK4);
     let state = |p: &ImpedanceVehicle| {
         let b = p.base().unwrap();
         let mut v = b.twist.to_vec6().as_slice().to_vec();
@@ -126,7 +131,7 @@ fn servo(delay_cycles: usize, period: f64) -> ServoParams {
 fn admittance_vehicle_holding_still_leaves_the_arm_conservative() {
     let model = lwr4(Root::Floating).with_gravity(Vec3::zeros()).unwrap();
     let g0 = Se3::from_xyz_rpy([0.0, 0.0, 1.2], [0.0, 0.0, 0.5]);
-    let mut p = AdmittanceVehicle::new(arm(model.clone()), servo(2, 4e-3), g0, &Q0, &QD0, 4);
+    let mut p = AdmittanceVehicle::new(arm(model.clone()), servo(2, 4e-3), g0, &Q0, &QD0, RK4);
     let mut v = vec![0.0; 6];
     v.extend_from_slice(&QD0);
     let e0 = energy(&model, &Q0, &v, &g0);
@@ -199,7 +204,7 @@ fn fixed_base_accelerations_satisfy_inverse_dynamics() {
         },
     )
     .unwrap();
-    let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, 1);
+    let mut p = FixedBase::new(arm(model.clone()), &Q0, &QD0, RK1);
     let mut cmd = Actuation::new(7, Se3::identity());
     cmd.tau = vec![5.0, -20.0, 3.0, 8.0, -1.0, 0.5, 0.05];
     let s = trajectory(&mut p, &cmd, 1e-5, 3);
@@ -212,7 +217,7 @@ fn admittance_arm_feels_the_imposed_base_motion() {
     let model = lwr4(Root::Floating);
     let g0 = Se3::from_xyz_rpy([0.0, 0.0, 1.2], [0.1, 0.0, 0.5]);
     // One set-point sample at t = 0, 0.2 m and 0.3 rad away: the vehicle accelerates hard.
-    let mut p = AdmittanceVehicle::new(arm(model.clone()), servo(0, 10.0), g0, &Q0, &QD0, 1);
+    let mut p = AdmittanceVehicle::new(arm(model.clone()), servo(0, 10.0), g0, &Q0, &QD0, RK1);
     let mut cmd = Actuation::new(7, Se3::from_xyz_rpy([0.2, -0.1, 1.3], [0.4, -0.2, 0.8]));
     cmd.tau = vec![1.0, -15.0, 0.5, 6.0, -0.5, 0.2, 0.01];
     let env = free_env();
@@ -230,7 +235,7 @@ fn admittance_arm_feels_the_imposed_base_motion() {
 #[test]
 fn torque_limits_saturate_and_are_counted() {
     let model = lwr4(Root::Fixed);
-    let mut p = FixedBase::new(arm(model), &Q0, &[0.0; 7], 1);
+    let mut p = FixedBase::new(arm(model), &Q0, &[0.0; 7], RK1);
     let mut cmd = Actuation::new(7, Se3::identity());
     cmd.tau[6] = 1000.0;
     let env = free_env();

@@ -21,7 +21,7 @@ use orbhls_core::{Force, Motion, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 use crate::error::{Result, SimError};
-use crate::integrator::{LieField, Rkmk4};
+use crate::integrator::{Integrator, IntegratorStats, LieField, Scheme};
 use crate::plant::fixed::check_finite;
 use crate::plant::{Actuation, Arm, BaseState, Plant, PlantStats};
 
@@ -63,12 +63,17 @@ pub struct AdmittanceVehicle {
     g: Se3,
     z: Vec<f64>,
     scratch: Scratch,
-    rk: Rkmk4,
-    substeps: usize,
-    queue: Vec<Sample>,
-    next_sample: f64,
+    integrator: Integrator,
+    iface: Interface,
     stats: PlantStats,
     work: f64,
+}
+
+/// The interface's set-point samples, oldest first.
+#[derive(Clone, Debug)]
+struct Interface {
+    queue: Vec<Sample>,
+    next_sample: f64,
 }
 
 /// Per-stage buffers.
@@ -83,14 +88,14 @@ struct Scratch {
 
 impl AdmittanceVehicle {
     /// The true `arm` (a floating model rooted at the flange `{B}`) on a vehicle at rest at
-    /// `pose`, joints at `(q0, qd0)`.
+    /// `pose`, joints at `(q0, qd0)`, integrated by `scheme`.
     pub fn new(
         arm: Arm,
         servo: ServoParams,
         pose: Se3,
         q0: &[f64],
         qd0: &[f64],
-        substeps: usize,
+        scheme: Scheme,
     ) -> Self {
         let n = arm.model.nq();
         let mut z = vec![0.0; 6];
@@ -109,25 +114,27 @@ impl AdmittanceVehicle {
                 m_q: DMatrix::zeros(n, n),
                 limited: false,
             },
-            rk: Rkmk4::new(6 + 2 * n),
-            queue: vec![hold; servo.delay_cycles + 1],
-            next_sample: 0.0,
+            integrator: Integrator::new(scheme, 6 + 2 * n),
+            iface: Interface {
+                queue: vec![hold; servo.delay_cycles + 1],
+                next_sample: 0.0,
+            },
             arm,
             servo,
             g: pose,
             z,
-            substeps: substeps.max(1),
             stats: PlantStats::default(),
             work: 0.0,
         }
     }
+}
 
+impl Interface {
     /// Samples the set-point when an interface period starts at `t`; true when clamped.
-    fn sample(&mut self, cmd: &Actuation, t: f64) -> bool {
+    fn sample(&mut self, p: &ServoParams, cmd: &Actuation, t: f64) -> bool {
         if t + 1e-9 < self.next_sample {
             return false;
         }
-        let p = &self.servo;
         let clamped = cmd
             .vehicle_pose
             .trans
@@ -144,6 +151,16 @@ impl AdmittanceVehicle {
         self.next_sample += p.interface_period;
         limited
     }
+
+    /// The sample that the vehicle applies at `t` (the oldest one already due).
+    fn current(&self, t: f64) -> Sample {
+        *self
+            .queue
+            .iter()
+            .rev()
+            .find(|s| s.t0 <= t + 1e-9)
+            .unwrap_or(&self.queue[0])
+    }
 }
 
 /// The vehicle-manipulator's vector field for one period.
@@ -151,7 +168,9 @@ struct Field<'a> {
     arm: &'a mut Arm,
     env: &'a Environment,
     servo: &'a ServoParams,
-    reference: &'a Sample,
+    iface: &'a mut Interface,
+    cmd: &'a Actuation,
+    reference: Sample,
     s: &'a mut Scratch,
     power: f64,
 }
@@ -159,7 +178,7 @@ struct Field<'a> {
 impl Field<'_> {
     /// The servo's base acceleration at `(t, g, V)`.
     fn servo_acceleration(&mut self, t: f64, g: &Se3, v: &Motion) -> Motion {
-        let r = self.reference;
+        let r = &self.reference;
         let dt = if r.t0.is_finite() { t - r.t0 } else { 0.0 };
         let g_rel = g.inv_compose(&r.pose.compose(&exp_se3(&(r.twist * dt))));
         let e = log_se3(&g_rel);
@@ -218,6 +237,15 @@ impl LieField for Field<'_> {
     fn integrand(&self) -> f64 {
         self.power
     }
+    /// Samples the set-point (at the start of an interface period) and holds the one due at
+    /// `t` over the step.
+    fn begin_step(&mut self, t: f64) -> bool {
+        self.s.limited |= self.iface.sample(self.servo, self.cmd, t);
+        let r = self.iface.current(t);
+        let changed = r != self.reference;
+        self.reference = r;
+        changed
+    }
 }
 
 impl Plant for AdmittanceVehicle {
@@ -261,25 +289,21 @@ impl Plant for AdmittanceVehicle {
         if self.arm.saturate(&cmd.tau) {
             self.stats.torque_saturated += 1;
         }
-        let mut limited = false;
-        let h = dt / self.substeps as f64;
-        for k in 0..self.substeps {
-            let tk = t + k as f64 * h;
-            limited |= self.sample(cmd, tk);
-            let reference = self.current_reference(tk);
-            self.scratch.limited = false;
-            let mut field = Field {
-                arm: &mut self.arm,
-                env,
-                servo: &self.servo,
-                reference: &reference,
-                s: &mut self.scratch,
-                power: 0.0,
-            };
-            self.work += self.rk.step(&mut field, tk, &mut self.g, &mut self.z, h)?;
-            limited |= self.scratch.limited;
-        }
-        if limited {
+        self.scratch.limited = false;
+        let mut field = Field {
+            arm: &mut self.arm,
+            env,
+            servo: &self.servo,
+            reference: self.iface.current(t),
+            iface: &mut self.iface,
+            cmd,
+            s: &mut self.scratch,
+            power: 0.0,
+        };
+        self.work += self
+            .integrator
+            .advance(&mut field, t, dt, &mut self.g, &mut self.z)?;
+        if self.scratch.limited {
             self.stats.vehicle_limited += 1;
         }
         check_finite(&self.z, t + dt)
@@ -290,19 +314,12 @@ impl Plant for AdmittanceVehicle {
     fn contact_work(&self) -> f64 {
         self.work
     }
+    fn integrator_stats(&self) -> IntegratorStats {
+        self.integrator.stats()
+    }
 }
 
 impl AdmittanceVehicle {
-    /// The sample that the vehicle applies at `t` (the oldest one already due).
-    fn current_reference(&self, t: f64) -> Sample {
-        *self
-            .queue
-            .iter()
-            .rev()
-            .find(|s| s.t0 <= t + 1e-9)
-            .unwrap_or(&self.queue[0])
-    }
-
     /// The vehicle's servo parameters.
     pub fn servo(&self) -> &ServoParams {
         &self.servo

@@ -134,7 +134,8 @@ impl Arm {
     }
 
     /// The environment's wrench at the tool for the base pose `base` in the lab, at
-    /// `(q, v)` (`v` of length `nv`); runs a velocity pass on `data`.
+    /// `(q, v)` (`v` of length `nv`); runs a velocity pass on `data`, unless the environment
+    /// cannot act at `t` (then the wrench is zero, with no kinematics).
     pub fn environment_wrench(
         &mut self,
         env: &Environment,
@@ -143,6 +144,9 @@ impl Arm {
         q: &[f64],
         v: &[f64],
     ) -> orbhls_core::Result<(Force, ContactStatus)> {
+        if !env.acts_at(t) {
+            return Ok((Force::zero(), ContactStatus::default()));
+        }
         forward_kinematics_velocity(&self.model, &mut self.data, q, v)?;
         let (g, v_e) = self.tool_motion()?;
         Ok(env.wrench(t, &base.compose(&g), &v_e))

@@ -5,7 +5,7 @@ use orbhls_core::{Force, Motion, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 use crate::error::{Result, SimError};
-use crate::integrator::{LieField, Rkmk4};
+use crate::integrator::{Integrator, IntegratorStats, LieField, Scheme};
 use crate::plant::{Actuation, Arm, BaseState, Plant, PlantStats};
 
 /// The fixed-base facility: state `z = [q; q̇]`.
@@ -14,25 +14,22 @@ pub struct FixedBase {
     arm: Arm,
     z: Vec<f64>,
     gen: Vec<f64>,
-    rk: Rkmk4,
-    substeps: usize,
+    integrator: Integrator,
     stats: PlantStats,
     work: f64,
 }
 
 impl FixedBase {
-    /// The true `arm` (fixed-base model) at rest at `q0`, integrated with `substeps` RKMK4
-    /// steps per control period.
-    pub fn new(arm: Arm, q0: &[f64], qd0: &[f64], substeps: usize) -> Self {
+    /// The true `arm` (fixed-base model) at `(q0, qd0)`, integrated by `scheme`.
+    pub fn new(arm: Arm, q0: &[f64], qd0: &[f64], scheme: Scheme) -> Self {
         let n = arm.model.nq();
         let mut z = q0.to_vec();
         z.extend_from_slice(qd0);
         Self {
             gen: vec![0.0; n],
-            rk: Rkmk4::new(2 * n),
+            integrator: Integrator::new(scheme, 2 * n),
             arm,
             z,
-            substeps: substeps.max(1),
             stats: PlantStats::default(),
             work: 0.0,
         }
@@ -111,19 +108,16 @@ impl Plant for FixedBase {
         if self.arm.saturate(&cmd.tau) {
             self.stats.torque_saturated += 1;
         }
-        let h = dt / self.substeps as f64;
+        let mut field = Field {
+            arm: &mut self.arm,
+            env,
+            gen: &mut self.gen,
+            power: 0.0,
+        };
         let mut g = Se3::identity();
-        for k in 0..self.substeps {
-            let mut field = Field {
-                arm: &mut self.arm,
-                env,
-                gen: &mut self.gen,
-                power: 0.0,
-            };
-            self.work += self
-                .rk
-                .step(&mut field, t + k as f64 * h, &mut g, &mut self.z, h)?;
-        }
+        self.work += self
+            .integrator
+            .advance(&mut field, t, dt, &mut g, &mut self.z)?;
         check_finite(&self.z, t + dt)
     }
     fn stats(&self) -> PlantStats {
@@ -131,6 +125,9 @@ impl Plant for FixedBase {
     }
     fn contact_work(&self) -> f64 {
         self.work
+    }
+    fn integrator_stats(&self) -> IntegratorStats {
+        self.integrator.stats()
     }
 }
 

@@ -8,7 +8,7 @@ use orbhls_core::{Force, Motion, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 use crate::error::{Result, SimError};
-use crate::integrator::{LieField, Rkmk4};
+use crate::integrator::{Integrator, IntegratorStats, LieField, Scheme};
 use crate::plant::fixed::check_finite;
 use crate::plant::{Actuation, Arm, BaseState, Plant, PlantStats};
 
@@ -19,34 +19,26 @@ pub struct ImpedanceVehicle {
     g: Se3,
     z: Vec<f64>,
     gen: Vec<f64>,
-    rk: Rkmk4,
-    substeps: usize,
+    integrator: Integrator,
     stats: PlantStats,
     work: f64,
 }
 
 impl ImpedanceVehicle {
     /// The true vehicle-manipulator `arm` (floating model whose root inertia includes the
-    /// vehicle body) at `pose`, with base twist `v_b` and joints `(q0, qd0)`.
-    pub fn new(
-        arm: Arm,
-        pose: Se3,
-        v_b: &Motion,
-        q0: &[f64],
-        qd0: &[f64],
-        substeps: usize,
-    ) -> Self {
+    /// vehicle body) at `pose`, with base twist `v_b` and joints `(q0, qd0)`, integrated by
+    /// `scheme`.
+    pub fn new(arm: Arm, pose: Se3, v_b: &Motion, q0: &[f64], qd0: &[f64], scheme: Scheme) -> Self {
         let n = arm.model.nq();
         let mut z = q0.to_vec();
         z.extend_from_slice(v_b.to_vec6().as_slice());
         z.extend_from_slice(qd0);
         Self {
             gen: vec![0.0; n + 6],
-            rk: Rkmk4::new(6 + 2 * n),
+            integrator: Integrator::new(scheme, 6 + 2 * n),
             arm,
             g: pose,
             z,
-            substeps: substeps.max(1),
             stats: PlantStats::default(),
             work: 0.0,
         }
@@ -132,19 +124,16 @@ impl Plant for ImpedanceVehicle {
         if self.arm.saturate(&cmd.tau) {
             self.stats.torque_saturated += 1;
         }
-        let h = dt / self.substeps as f64;
-        for k in 0..self.substeps {
-            let mut field = Field {
-                arm: &mut self.arm,
-                env,
-                wrench: cmd.vehicle_wrench,
-                gen: &mut self.gen,
-                power: 0.0,
-            };
-            self.work += self
-                .rk
-                .step(&mut field, t + k as f64 * h, &mut self.g, &mut self.z, h)?;
-        }
+        let mut field = Field {
+            arm: &mut self.arm,
+            env,
+            wrench: cmd.vehicle_wrench,
+            gen: &mut self.gen,
+            power: 0.0,
+        };
+        self.work += self
+            .integrator
+            .advance(&mut field, t, dt, &mut self.g, &mut self.z)?;
         check_finite(&self.z, t + dt)
     }
     fn stats(&self) -> PlantStats {
@@ -152,5 +141,8 @@ impl Plant for ImpedanceVehicle {
     }
     fn contact_work(&self) -> f64 {
         self.work
+    }
+    fn integrator_stats(&self) -> IntegratorStats {
+        self.integrator.stats()
     }
 }

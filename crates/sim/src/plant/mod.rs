@@ -8,9 +8,10 @@
 //!   floating multibody, forward dynamics by the articulated-body algorithm).
 //!
 //! Each plant holds its *true* arm, which differs from the HLS's model by [`ModelErrors`], and
-//! joint friction and torque limits that the HLS does not model. Every plant is integrated by
-//! RKMK4 on SE(3) × Rᵐ with a fixed number of sub-steps per control period, the command held
-//! over the period and the environment's wrench evaluated at every stage.
+//! joint friction and torque limits that the HLS does not model. Every plant is integrated on
+//! SE(3) × Rᵐ by its [`Scheme`](crate::integrator::Scheme) (the error-controlled pair by
+//! default, or RKMK4 with a fixed number of sub-steps), the command held over the control
+//! period and the environment's wrench evaluated at every stage.
 
 mod admittance;
 mod arm;
@@ -26,6 +27,7 @@ use orbhls_core::{Force, Motion, Se3};
 
 use crate::contact::{ContactStatus, Environment};
 use crate::error::Result;
+use crate::integrator::IntegratorStats;
 
 /// What a facility receives in one control period (the HLS's facility command).
 #[derive(Clone, Debug, PartialEq)]
@@ -105,4 +107,6 @@ pub trait Plant {
     /// The work of the environment's wrench on the arm since the start (J), `∫ F_e · V_e dt`
     /// by the integrator's quadrature of the power at its stages.
     fn contact_work(&self) -> f64;
+    /// The integration work so far (evaluations of the dynamics, steps).
+    fn integrator_stats(&self) -> IntegratorStats;
 }

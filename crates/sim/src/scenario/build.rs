@@ -292,17 +292,22 @@ pub fn plant(s: &Scenario) -> orbhls_core::Result<Box<dyn Plant>> {
     let (q0, qd0) = (&c.orbital.q0, initial_qd(c));
     let (g_b0, v_b0) = initial_base(c);
     Ok(match c.facility.kind {
-        FacilityKind::FixedBase => Box::new(FixedBase::new(arm, q0, &qd0, c.substeps)),
+        FacilityKind::FixedBase => Box::new(FixedBase::new(arm, q0, &qd0, c.scheme())),
         FacilityKind::AdmittanceVehicle => Box::new(AdmittanceVehicle::new(
             arm,
             servo_params(c),
             g_b0,
             q0,
             &qd0,
-            c.substeps,
+            c.scheme(),
         )),
         FacilityKind::ImpedanceVehicle => Box::new(ImpedanceVehicle::new(
-            arm, g_b0, &v_b0, q0, &qd0, c.substeps,
+            arm,
+            g_b0,
+            &v_b0,
+            q0,
+            &qd0,
+            c.scheme(),
         )),
     })
 }

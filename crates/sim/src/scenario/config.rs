@@ -5,6 +5,33 @@ use orbhls_core::hls::HlsConfig;
 use orbhls_core::safety::SafetyConfig;
 use serde::Deserialize;
 
+use crate::integrator::Scheme;
+
+/// The scenario's `integrator`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Error-controlled embedded pair ([`Scheme::Adaptive`]).
+    #[default]
+    Adaptive,
+    /// Fixed-step fourth-order RKMK ([`Scheme::Rkmk4`]).
+    Rkmk4,
+}
+
+impl ScenarioConfig {
+    /// The plants' integration scheme from `integrator`, `substeps` and `tolerance`.
+    pub fn scheme(&self) -> Scheme {
+        match self.integrator {
+            IntegratorKind::Adaptive => Scheme::Adaptive {
+                tolerance: self.tolerance,
+            },
+            IntegratorKind::Rkmk4 => Scheme::Rkmk4 {
+                substeps: self.substeps,
+            },
+        }
+    }
+}
+
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -20,9 +47,20 @@ pub struct ScenarioConfig {
     /// Control period (s).
     #[serde(default = "defaults::dt")]
     pub dt: f64,
-    /// Integration sub-steps per control period.
+    /// The integrator of the facility plant and of the reference run (see
+    /// [`crate::integrator`]): `"adaptive"` (default), the error-controlled embedded pair that
+    /// tries one step per control period and halves it where its error estimate exceeds
+    /// `tolerance`; or `"rkmk4"`, fourth-order RKMK with `substeps` equal steps per period.
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Integration sub-steps per control period of the `"rkmk4"` integrator (the `"adaptive"`
+    /// one chooses its own; 1 to 100).
     #[serde(default = "defaults::substeps")]
     pub substeps: usize,
+    /// The `"adaptive"` integrator's tolerance: the largest accepted local error estimate of a
+    /// step, max-norm over the state in its units (rad, rad/s, m, m/s); from 1e-12 to 1e-3.
+    #[serde(default = "defaults::tolerance")]
+    pub tolerance: f64,
     /// Seed of every noise source (overridden by `--seed`).
     #[serde(default = "defaults::seed")]
     pub seed: u64,
@@ -614,6 +652,10 @@ pub mod defaults {
     /// 4 sub-steps.
     pub fn substeps() -> usize {
         4
+    }
+    /// The adaptive integrator's tolerance (1e-5).
+    pub fn tolerance() -> f64 {
+        crate::integrator::DEFAULT_TOLERANCE
     }
     /// Seed 1.
     pub fn seed() -> u64 {

@@ -195,6 +195,7 @@ pub fn check(file: &str, c: &ScenarioConfig, orbital: &Model, facility: &Model) 
     k.positive("duration", c.duration)?;
     k.range("dt", c.dt, 1e-5, 0.1)?;
     k.range("substeps", c.substeps as f64, 1.0, 100.0)?;
+    k.range("tolerance", c.tolerance, 1e-12, 1e-3)?;
     // The run preallocates per period: bound the count (1e8 periods, a day at 1 kHz).
     if c.duration / c.dt > 1e8 {
         return Err(bad(

@@ -8,18 +8,8 @@
 use orbhls_core::spatial::exp_se3;
 use orbhls_core::{Motion, Se3};
 
+use super::LieField;
 use crate::error::Result;
-
-/// A vector field on SE(3) × Rᵐ.
-pub trait LieField {
-    /// Writes `ż` into `dz` and returns the body twist `V` of `g`.
-    fn eval(&mut self, t: f64, g: &Se3, z: &[f64], dz: &mut [f64]) -> Result<Motion>;
-    /// A scalar rate computed by the last `eval` (a power), integrated by the same stages
-    /// ([`Rkmk4::step`] returns its integral); zero unless a field defines it.
-    fn integrand(&self) -> f64 {
-        0.0
-    }
-}
 
 /// The RKMK4 stepper with its stage buffers, allocated once.
 #[derive(Clone, Debug)]
@@ -84,7 +74,7 @@ impl Rkmk4 {
 
 /// `dexp⁻¹_{−ξ} V` to third order.
 #[inline]
-fn dexp_inv(xi: &Motion, v: &Motion) -> Motion {
+pub(super) fn dexp_inv(xi: &Motion, v: &Motion) -> Motion {
     let b = xi.cross_motion(v);
     *v + b * 0.5 + xi.cross_motion(&b) * (1.0 / 12.0)
 }

@@ -90,7 +90,7 @@ fn scenario1_matches_rkmk4_within_a_microradian() {
         r_old.evaluations_per_period(),
         r_new.evaluations_per_period(),
     );
-    // Measured: facility 1.1e-7 rad, reference 9.4e-10 rad, base 8.7e-10; 3.18 and 3.00
+    // Measured: facility 1.1e-7 rad, reference 9.4e-10 rad, base 8.7e-10; 4.20 and 3.00
     // evaluations per period against 16 and 16.
     assert!(q_f <= 1e-6, "facility {q_f:e}");
     assert!(q_r <= 1e-6, "reference {q_r:e}");
@@ -110,12 +110,13 @@ fn impacts_match_rkmk4_within_a_microradian() {
     println!(
         "impact_fixed: facility {q_f:e} rad, reference {q_r:e} rad, base {base:e}; {f:?} {r:?}"
     );
-    // Measured: facility 8.4e-8 rad, reference 7.3e-10 rad, base 5.6e-9.
+    // Measured: facility 8.2e-8 rad, reference 2.3e-10 rad, base 1.6e-10 (4.3 and 3.2
+    // evaluations per period).
     assert!(q_f <= 1e-6 && q_r <= 1e-6 && base <= 1e-6);
 }
 
 #[test]
-fn stiff_client_reference_is_closer_to_the_converged_run_than_rkmk4() {
+fn stiff_client_is_closer_to_the_converged_run_than_rkmk4() {
     // A 1e5 N/m plane with friction on the position-controlled vehicle: RKMK4 at the
     // scenario's 8 sub-steps is itself 3e-4 rad (facility) and 9e-6 rad (reference) from RKMK4
     // at 32, so the comparison is against the converged run.
@@ -134,11 +135,11 @@ fn stiff_client_reference_is_closer_to_the_converged_run_than_rkmk4() {
         max_diff(&old, &new)
     );
     // Measured against RKMK4 x32: RKMK4 x8 2.9e-4 rad (facility), 8.9e-6 rad (reference),
-    // 4.7e-8 (base); adaptive 3.6e-4, 4.0e-6, 3.5e-8 (adaptive against RKMK4 x8: 1.2e-4,
-    // 5.6e-6, 2.2e-8). The reference, which reads its exact state, is closer to the converged
-    // run than RKMK4 x8; the facility, whose stick-slip contact sees quantized encoders, is
-    // as far from it as the fixed-step runs are from each other.
+    // 4.7e-8 (base); adaptive 5.8e-5, 1.6e-6, 2.1e-8 (adaptive against RKMK4 x8: 2.6e-4,
+    // 7.3e-6, 2.6e-8), with 61.7 (facility) and 5.6 (reference) evaluations per period
+    // against 32 and 32: where the contact is stiff, the tolerance costs more than 8 fixed
+    // sub-steps, and is closer to the converged run.
+    assert!(d_new.0 <= d_old.0, "facility {d_new:?} vs {d_old:?}");
     assert!(d_new.1 <= d_old.1, "reference {d_new:?} vs {d_old:?}");
     assert!(d_new.2 <= d_old.2, "base {d_new:?} vs {d_old:?}");
-    assert!(d_new.0 <= 5e-4, "facility {d_new:?} vs {d_old:?}");
 }

@@ -35,7 +35,7 @@ use crate::error::{Result, SimError};
 pub const MAX_HALVINGS: u32 = 10;
 
 /// The default tolerance of the local error estimate (the scenario key `tolerance`).
-pub const DEFAULT_TOLERANCE: f64 = 1e-5;
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// Stages of the pair.
 const S: usize = 3;
@@ -126,7 +126,7 @@ impl Embedded {
                 self.stats.steps += 1;
                 // The next step starts from a new state.
                 self.first_valid = false;
-                if level > 0 && (pos / span) % 2 == 0 && err * GROW <= self.tolerance {
+                if level > 0 && (pos / span) & 1 == 0 && err * GROW <= self.tolerance {
                     level -= 1;
                 }
             } else if level == MAX_HALVINGS {
@@ -294,7 +294,7 @@ mod tests {
         assert!((z[0] - 1f64.cos()).abs() < 2e-4, "{}", z[0]);
         // No tolerance: the same steps of 1 ms blow up.
         let (_, z, _) = run(&mut f, 1e-3, f64::INFINITY);
-        assert!(!(z[0].abs() < 10.0), "{}", z[0]);
+        assert!(z[0].is_nan() || z[0].abs() >= 10.0, "{}", z[0]);
     }
 
     /// A field that jumps at `t = 0.5` (within a period), or is not finite.

@@ -653,7 +653,7 @@ pub mod defaults {
     pub fn substeps() -> usize {
         4
     }
-    /// The adaptive integrator's tolerance (1e-5).
+    /// The adaptive integrator's tolerance (1e-6).
     pub fn tolerance() -> f64 {
         crate::integrator::DEFAULT_TOLERANCE
     }

@@ -20,6 +20,8 @@ pub struct Reference {
     orbital: OrbitalRobot,
     wrench: Force,
     status: ContactStatus,
+    /// The joints and joint velocities of the last observed state (scratch).
+    observed: (Vec<f64>, Vec<f64>),
 }
 
 impl Reference {
@@ -49,6 +51,7 @@ impl Reference {
             orbital: robot,
             wrench: Force::zero(),
             status: ContactStatus::default(),
+            observed: (vec![0.0; n], vec![0.0; n]),
         })
     }
 
@@ -67,11 +70,23 @@ impl Reference {
         Ok(self.orbital.state())
     }
 
-    /// Runs the OBSW on the last observed state and advances by `dt`.
+    /// Runs the OBSW on the last observed state and advances by `dt`. The OBSW is given the
+    /// orbital robot configured at that state (served from the observation, not recomputed).
     pub fn advance(&mut self, env: &Environment, t: f64, dt: f64) -> Result<()> {
+        let core = |e| SimError::core(t, e);
+        let s = self.orbital.state();
+        let (g_b, v_b) = (s.g_b, s.v_b);
+        let (q, qd) = &mut self.observed;
+        q.copy_from_slice(s.q.as_slice());
+        qd.copy_from_slice(s.qd.as_slice());
+        let moving = self
+            .orbital
+            .configure(q)
+            .and_then(|c| c.with_base_twist(&g_b, &v_b, qd))
+            .map_err(core)?;
         self.obsw
-            .command(t, self.orbital.state(), &mut self.out)
-            .map_err(|e| SimError::core(t, e))?;
+            .command_configured(t, moving.state(), moving.lp(), &mut self.out)
+            .map_err(core)?;
         self.act.tau.copy_from_slice(&self.out.tau_hat);
         self.act.vehicle_wrench = self.out.f_b_hat;
         self.robot.advance(&self.act, env, t, dt)

@@ -235,9 +235,15 @@ impl Runner {
             self.given.measurement()
         };
         if let Ok(state) = self.hls.observe(&m) {
-            self.obsw
-                .command(t, state, &mut self.out)
-                .map_err(core_at(t))?;
+            // The energy bookkeeping's robot, configured at the observed joints, serves the
+            // OBSW too (and, the joints unchanged by the step, the kinetic energy below).
+            let command = match self.energy_robot.configure(state.q.as_slice()) {
+                Ok(c) => self
+                    .obsw
+                    .command_configured(t, state, c.lp(), &mut self.out),
+                Err(_) => self.obsw.command(t, state, &mut self.out),
+            };
+            command.map_err(core_at(t))?;
         }
         self.tau_buf.copy_from_slice(&self.out.tau_hat);
         let mut f_b_hat = self.out.f_b_hat;

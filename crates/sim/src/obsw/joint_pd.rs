@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use orbhls_core::hls::OrbitalState;
+use orbhls_core::lp::LpData;
 use orbhls_core::{Force, Model, OrbitalRobot};
 
 use crate::obsw::{quintic, Obsw, ObswOutput, Shaping};
@@ -132,24 +133,9 @@ impl JointPd {
     }
 }
 
-impl Obsw for JointPd {
-    fn name(&self) -> &'static str {
-        "joint_pd"
-    }
-
-    fn command(
-        &mut self,
-        t: f64,
-        s: &OrbitalState,
-        out: &mut ObswOutput,
-    ) -> orbhls_core::Result<()> {
-        if let Some(sch) = self.schedule.as_mut() {
-            let (k, d) = sch.shaping.gains();
-            let c = sch.robot.configure(s.q.as_slice())?;
-            let lambda_q = c.lp().lambda_q();
-            self.kp.zip_apply(lambda_q, |g, l| *g = k * l);
-            self.kd.zip_apply(lambda_q, |g, l| *g = d * l);
-        }
+impl JointPd {
+    /// The PD law with the current gains.
+    fn pd(&mut self, t: f64, s: &OrbitalState, out: &mut ObswOutput) {
         let (sc, ds) = quintic(t, self.t_start, self.duration);
         let n = self.q_start.len();
         for i in 0..n {
@@ -166,6 +152,52 @@ impl Obsw for JointPd {
             out.tau_hat[i] = tau;
         }
         out.f_b_hat = Force::zero();
+    }
+}
+
+impl Obsw for JointPd {
+    fn name(&self) -> &'static str {
+        "joint_pd"
+    }
+
+    fn command(
+        &mut self,
+        t: f64,
+        s: &OrbitalState,
+        out: &mut ObswOutput,
+    ) -> orbhls_core::Result<()> {
+        if let Some(sch) = self.schedule.as_mut() {
+            let c = sch.robot.configure(s.q.as_slice())?;
+            schedule_gains(&mut self.kp, &mut self.kd, c.lp().lambda_q(), &sch.shaping);
+        }
+        self.pd(t, s, out);
         Ok(())
     }
+
+    fn command_configured(
+        &mut self,
+        t: f64,
+        s: &OrbitalState,
+        lp: &LpData,
+        out: &mut ObswOutput,
+    ) -> orbhls_core::Result<()> {
+        if let Some(sch) = self.schedule.as_ref() {
+            schedule_gains(&mut self.kp, &mut self.kd, lp.lambda_q(), &sch.shaping);
+        }
+        self.pd(t, s, out);
+        Ok(())
+    }
+}
+
+/// The scheduled gains `K_p = ω² Λ_q`, `K_d = 2ζω Λ_q` from the reduced inertia `Λ_q` at the
+/// state's joints, written in place.
+fn schedule_gains(
+    kp: &mut DMatrix<f64>,
+    kd: &mut DMatrix<f64>,
+    lambda_q: &DMatrix<f64>,
+    shaping: &Shaping,
+) {
+    let (k, d) = shaping.gains();
+    kp.zip_apply(lambda_q, |g, l| *g = k * l);
+    kd.zip_apply(lambda_q, |g, l| *g = d * l);
 }

@@ -28,6 +28,7 @@ pub use joint_pd::JointPd;
 pub use kinematics::EeKinematics;
 
 use orbhls_core::hls::{ObswCommand, OrbitalState};
+use orbhls_core::lp::LpData;
 use orbhls_core::Force;
 
 /// The OBSW command buffer `(F̂_b, τ̂)`.
@@ -67,6 +68,19 @@ pub trait Obsw {
         s: &OrbitalState,
         out: &mut ObswOutput,
     ) -> orbhls_core::Result<()>;
+    /// As [`Obsw::command`], given `lp`: the decoupled quantities of the same orbital model,
+    /// configured at `s.q` (eq. 4), which a controller may read instead of configuring its
+    /// own copy of the robot at the same joints (same values, computed once).
+    fn command_configured(
+        &mut self,
+        t: f64,
+        s: &OrbitalState,
+        lp: &LpData,
+        out: &mut ObswOutput,
+    ) -> orbhls_core::Result<()> {
+        let _ = lp;
+        self.command(t, s, out)
+    }
 }
 
 /// The quintic time scaling `s = 10τ³ − 15τ⁴ + 6τ⁵`, `τ = (t − t0)/T` clamped to [0, 1]:

@@ -72,7 +72,20 @@ impl Friction {
     /// The friction torque of joint `i` at velocity `qd`.
     #[inline]
     pub fn torque(&self, i: usize, qd: f64) -> f64 {
-        self.viscous[i] * qd + self.coulomb[i] * (qd / self.velocity).tanh()
+        self.viscous[i] * qd + self.coulomb_torque(i, qd)
+    }
+
+    /// `c tanh(q̇ / v_c)` of joint `i`. With no Coulomb level (`c = ±0`), `v_c > 0` and a
+    /// finite `q̇`, it is the zero `c q̇` (`tanh` keeps the sign of `q̇ / v_c`, which is that
+    /// of `q̇`): the same value, without the `tanh`.
+    #[inline]
+    fn coulomb_torque(&self, i: usize, qd: f64) -> f64 {
+        let c = self.coulomb[i];
+        if c == 0.0 && self.velocity > 0.0 && qd.is_finite() {
+            c * qd
+        } else {
+            c * (qd / self.velocity).tanh()
+        }
     }
 }
 

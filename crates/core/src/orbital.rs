@@ -153,6 +153,15 @@ impl OrbitalRobot {
         Ok(Configured { robot: self })
     }
 
+    /// The joint positions of the last configuration and its configuration-dependent
+    /// quantities (`M_b`, `M_bq`, `A_l`, `Λ_q`, eq. 4), while they are current (`None` before
+    /// the first [`OrbitalRobot::configure`], after a failed one or after a pose pass at other
+    /// joints). Reads them without recomputing anything.
+    pub fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.configured
+            .then_some((self.configured_at.as_slice(), &self.lp))
+    }
+
     /// `J_bᵀ F_e`, the external wrench at the end-effector frame carried to `{B}` (in `{B}`),
     /// at the joint positions `q`, from a pose pass alone.
     pub fn external_wrench_at_base(&mut self, q: &[f64], f_e: &Force) -> Result<Force> {
@@ -187,6 +196,11 @@ impl<'a> Configured<'a> {
     /// The workspace, with the poses at this configuration.
     pub fn data(&self) -> &Data {
         &self.robot.data
+    }
+
+    /// The decoupled quantities, for as long as the robot's borrow lasts.
+    pub fn into_lp(self) -> &'a LpData {
+        &self.robot.lp
     }
 
     /// Pose of the end-effector frame in `{B}` at this configuration.

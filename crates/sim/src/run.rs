@@ -20,11 +20,12 @@ use std::time::Instant;
 
 use orbhls_core::hls::Method;
 use orbhls_core::hls::{Hls, ObswCommand};
+use orbhls_core::lp::LpData;
 use orbhls_core::safety::Supervisor;
 use orbhls_core::{Force, OrbitalRobot};
 
 use crate::contact::Environment;
-use crate::energy::{kinetic_energy, EnergyBalance, WorkMeter};
+use crate::energy::{EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
 use crate::integrator::IntegratorStats;
 use crate::log::{McapLog, StepRecord, TransformTree};
@@ -234,13 +235,10 @@ impl Runner {
             }
             self.given.measurement()
         };
-        if let Ok(state) = self.hls.observe(&m) {
-            // The energy bookkeeping's robot, configured at the observed joints, serves the
-            // OBSW too (and, the joints unchanged by the step, the kinetic energy below).
-            let command = match self.energy_robot.configure(state.q.as_slice()) {
-                Ok(c) => self
-                    .obsw
-                    .command_configured(t, state, c.lp(), &mut self.out),
+        if self.hls.observe(&m).is_ok() {
+            let state = self.hls.state();
+            let command = match lp_at(&self.hls, &mut self.energy_robot, state.q.as_slice()) {
+                Ok(lp) => self.obsw.command_configured(t, state, lp, &mut self.out),
                 Err(_) => self.obsw.command(t, state, &mut self.out),
             };
             command.map_err(core_at(t))?;
@@ -293,13 +291,8 @@ impl Runner {
         // The energy balances: a state the model cannot evaluate (a faulty measurement) gives
         // a NaN kinetic energy rather than ending the run.
         let hls = self.hls.state();
-        let hls_ke = kinetic_energy(
-            &mut self.energy_robot,
-            hls.q.as_slice(),
-            &hls.mu,
-            hls.qd.as_slice(),
-        )
-        .unwrap_or(f64::NAN);
+        let hls_ke = lp_at(&self.hls, &mut self.energy_robot, hls.q.as_slice())
+            .map_or(f64::NAN, |lp| lp.kinetic_energy(&hls.mu, hls.qd.as_slice()));
         let hls_work = self.hls_work.work(hls, self.dt);
         self.hls_work.hold(&self.out);
         let ref_ke = self.reference.kinetic_energy().unwrap_or(f64::NAN);
@@ -426,6 +419,20 @@ impl Runner {
             summary.clear_wall_clock();
         }
         Ok(summary)
+    }
+}
+
+/// The decoupled quantities at the joints `q` (eq. 4): the HLS's own when its last
+/// configuration is at `q` (the same values, not recomputed), otherwise those of `robot`
+/// configured at `q`.
+fn lp_at<'a>(
+    hls: &'a impl Hls,
+    robot: &'a mut OrbitalRobot,
+    q: &[f64],
+) -> orbhls_core::Result<&'a LpData> {
+    match hls.last_configuration() {
+        Some((at, lp)) if at == q => Ok(lp),
+        _ => Ok(robot.configure(q)?.into_lp()),
     }
 }
 

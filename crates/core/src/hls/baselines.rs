@@ -20,6 +20,7 @@ use crate::hls::{
     HlsConfig, LowPass, Measurement, Method, OrbitalRobot, OrbitalState, Validator,
 };
 use crate::integrate::integrate_base_twist;
+use crate::lp::LpData;
 use crate::model::Model;
 use crate::orbital::Accelerated;
 use crate::spatial::{Force, Motion, Se3, Vec6};
@@ -166,6 +167,10 @@ impl Hls for Baseline {
 
     fn state(&self) -> &OrbitalState {
         self.orb.state()
+    }
+
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.orb.last_configuration()
     }
 
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {

@@ -13,6 +13,7 @@ use crate::hls::{
     HlsConfig, Method, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
+use crate::lp::LpData;
 use crate::model::Model;
 use crate::validate::check_facility_command;
 
@@ -59,6 +60,10 @@ impl Hls for M1 {
 
     fn state(&self) -> &OrbitalState {
         self.sim.orb.state()
+    }
+
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.sim.orb.last_configuration()
     }
 
     fn passivity(&self) -> Option<&PassivityState> {

@@ -159,6 +159,10 @@ impl Hls for M2 {
         self.orb.state()
     }
 
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.orb.last_configuration()
+    }
+
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
         self.orb
             .configure(r.q)?

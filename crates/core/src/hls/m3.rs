@@ -17,6 +17,7 @@ use crate::hls::{
     HlsConfig, Method, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
+use crate::lp::LpData;
 use crate::model::Model;
 use crate::spatial::{exp_se3, Force};
 use crate::validate::check_facility_command;
@@ -76,6 +77,10 @@ impl Hls for M3 {
 
     fn state(&self) -> &OrbitalState {
         self.sim.orb.state()
+    }
+
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.sim.orb.last_configuration()
     }
 
     fn passivity(&self) -> Option<&PassivityState> {

@@ -42,6 +42,7 @@ pub use crate::validate::Validator;
 use nalgebra::DVector;
 
 use crate::error::{Error, Result};
+use crate::lp::LpData;
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Se3};
 use crate::validate::check_facility_command;
@@ -248,6 +249,12 @@ pub trait Hls {
     fn passivity(&self) -> Option<&PassivityState> {
         None
     }
+    /// The orbital robot's joints and decoupled quantities of its last configuration, while
+    /// current (see [`OrbitalRobot::last_configuration`]), for callers that need the same
+    /// quantities at the same joints; `None` where the modality does not expose them.
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        None
+    }
     /// Number of arm joints.
     fn nq(&self) -> usize {
         self.validator().nq()
@@ -288,6 +295,9 @@ impl<H: Hls + ?Sized> Hls for Box<H> {
     }
     fn passivity(&self) -> Option<&PassivityState> {
         (**self).passivity()
+    }
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        (**self).last_configuration()
     }
     fn reset_checked(&mut self, r: CheckedReset<'_>) -> Result<()> {
         (**self).reset_checked(r)

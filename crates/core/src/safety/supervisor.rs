@@ -9,6 +9,7 @@ use crate::hls::{
     ObswCommand, OrbitalRobot, OrbitalState, PassivityState, Validator,
 };
 use crate::integrate::{integrate_momentum_map, SpacecraftState};
+use crate::lp::LpData;
 use crate::model::Model;
 use crate::safety::checks::{Check, Checker};
 use crate::safety::hold::SafeHold;
@@ -280,6 +281,10 @@ impl<H: Hls> Hls for Supervisor<H> {
 
     fn state(&self) -> &OrbitalState {
         self.inner.state()
+    }
+
+    fn last_configuration(&self) -> Option<(&[f64], &LpData)> {
+        self.inner.last_configuration()
     }
 
     fn passivity(&self) -> Option<&PassivityState> {

@@ -238,9 +238,11 @@ def _failure_rates(
     plt = fig_.plt
     failed = table.col("status") != "ok"
     labels = table.labels(key)
-    groups = _bins_of(table.param(key, labels), discrete or labels is not None)
-    if labels is not None:
-        groups = [(labels[int(float(name))], g) for name, g in groups]
+    if labels is None:
+        groups = _bins_of(table.num(key), discrete)
+    else:
+        x = table.param(key, labels)
+        groups = [(label, x == i) for i, label in enumerate(labels)]
     rows = []
     fig, ax = plt.subplots(figsize=(6.0, 3.2))
     width = 0.8 / max(len(methods), 1)

@@ -238,15 +238,7 @@ def _check_overrides(path: Path, overrides: Any) -> dict[str, Any]:
     if not isinstance(overrides, dict):
         raise _fail(path, "`overrides` must be a table ([overrides])")
     for key, _ in flatten_table(overrides):
-        try:
-            split(key)
-        except KeyPathError as e:
-            raise _fail(path, f'[overrides] key "{key}": {e}') from None
-        if key in RESERVED:
-            raise _fail(
-                path,
-                f'[overrides] key "{key}": the seed of each run is drawn from the master `seed`',
-            )
+        _check_key(path, "[overrides]", key)
     return overrides
 
 

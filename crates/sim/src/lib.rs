@@ -8,6 +8,8 @@
 //!   the HLS's models;
 //! - [`sensors`]: encoders, velocity estimation, the F/T sensor, the vehicle's twist estimate
 //!   and delays, all seeded;
+//! - [`facility`]: the facility as the control loop drives it (the simulated one, or the
+//!   HLS end of a facility link);
 //! - [`contact`]: a compliant client structure and scripted pushes at the end-effector;
 //! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
@@ -29,6 +31,7 @@ pub mod analysis;
 pub mod contact;
 pub mod energy;
 pub mod error;
+pub mod facility;
 pub mod integrator;
 pub mod log;
 pub mod metrics;

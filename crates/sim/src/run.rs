@@ -27,16 +27,17 @@ use orbhls_core::{Force, OrbitalRobot};
 use crate::contact::Environment;
 use crate::energy::{EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
+use crate::facility::{Facility, SimulatedFacility};
 use crate::integrator::IntegratorStats;
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
 use crate::passivity::PassivityTrack;
-use crate::plant::{Actuation, Plant};
+use crate::plant::{Actuation, BaseState};
 use crate::reference::Reference;
-use crate::scenario::config::{FaultInjection, FaultKind};
+use crate::scenario::config::{FacilityKind, FaultInjection, FaultKind};
 use crate::scenario::{build, Scenario};
-use crate::sensors::{CopyInto, Delay, Reading, Sensors};
+use crate::sensors::{CopyInto, Reading, Sensors};
 
 /// How to run a scenario.
 #[derive(Clone, Debug, Default)]
@@ -50,6 +51,45 @@ pub struct RunOptions {
     /// Leave the wall-clock fields of the summary (`timing`, `wall_time_s`) at zero, so that
     /// two runs with the same seed give identical summaries.
     pub deterministic: bool,
+}
+
+/// The watchdog of the facility readings: each missed period gets the safe command; `limit`
+/// in a row stop the run.
+#[derive(Clone, Copy, Debug)]
+struct Watchdog {
+    in_row: usize,
+    limit: usize,
+}
+
+impl Watchdog {
+    fn new(limit: usize) -> Self {
+        Self {
+            in_row: 0,
+            limit: limit.max(1),
+        }
+    }
+    /// A period without a reading; true when the run must stop.
+    fn missed(&mut self) -> bool {
+        self.in_row += 1;
+        self.in_row >= self.limit
+    }
+    fn received(&mut self) {
+        self.in_row = 0;
+    }
+    /// The fault record of the stop at `t`.
+    fn record(&self, t: f64) -> FaultRecord {
+        FaultRecord {
+            t,
+            quantity: "watchdog".to_string(),
+            index: None,
+            value: self.in_row as f64,
+            limit: self.limit as f64,
+            message: format!(
+                "watchdog: {} facility readings missed in a row (limit {})",
+                self.in_row, self.limit
+            ),
+        }
+    }
 }
 
 /// The momentum map measured on a vehicle facility: the orbital robot's `𝒥` at the measured
@@ -73,11 +113,7 @@ pub struct Runner {
     steps: usize,
     dt: f64,
     env: Environment,
-    plant: Box<dyn Plant>,
-    sensors: Sensors,
-    meas_delay: Delay<Reading>,
-    cmd_delay: Option<Delay<Actuation>>,
-    command_delay: usize,
+    facility: Box<dyn Facility>,
     hls: Supervisor<Box<dyn Hls>>,
     obsw: Box<dyn Obsw>,
     out: ObswOutput,
@@ -92,8 +128,9 @@ pub struct Runner {
     ref_balance: EnergyBalance,
     log: Option<McapLog>,
     injections: Vec<FaultInjection>,
-    measurement_delay: usize,
     given: Reading,
+    current: Reading,
+    watchdog: Watchdog,
     tau_buf: Vec<f64>,
     last_stamp: f64,
     faults: Vec<FaultRecord>,
@@ -114,6 +151,25 @@ impl Runner {
         Self::with_obsw(s, opts, obsw, reference_obsw)
     }
 
+    /// The scenario's simulated facility at its initial state, seeded with `seed`.
+    pub fn simulated_facility(s: &Scenario, seed: u64) -> Result<SimulatedFacility> {
+        let c = &s.config;
+        let plant = build::plant(s).map_err(core_at(0.0))?;
+        let vehicle = plant.base().is_some();
+        let n = c.orbital.q0.len();
+        let sensors = Sensors::new(build::sensor_params(c), n, c.dt, seed, vehicle);
+        let delays = (c.sensors.measurement_delay, c.sensors.command_delay);
+        let qd0 = build::initial_qd(c);
+        Ok(SimulatedFacility::new(
+            build::environment(c),
+            plant,
+            sensors,
+            &qd0,
+            delays,
+            c.dt,
+        ))
+    }
+
     /// As [`Runner::new`], with the given OBSW instances in place of the scenario's: `obsw`
     /// sees the HLS's orbital state, `reference_obsw` the reference run's exact state (two
     /// instances, so that a stateful controller keeps one state per run).
@@ -123,6 +179,20 @@ impl Runner {
         obsw: Box<dyn Obsw>,
         reference_obsw: Box<dyn Obsw>,
     ) -> Result<Self> {
+        let seed = opts.seed.unwrap_or(s.config.seed);
+        let facility = Box::new(Self::simulated_facility(s, seed)?);
+        Self::with_facility(s, opts, obsw, reference_obsw, facility)
+    }
+
+    /// As [`Runner::with_obsw`], driving `facility` (the simulated one, or the HLS end of a
+    /// facility link) instead of the scenario's simulated facility.
+    pub fn with_facility(
+        s: &Scenario,
+        opts: &RunOptions,
+        obsw: Box<dyn Obsw>,
+        reference_obsw: Box<dyn Obsw>,
+        facility: Box<dyn Facility>,
+    ) -> Result<Self> {
         let c = &s.config;
         let method = opts.method.unwrap_or(s.default_method);
         s.check_method(method)?;
@@ -131,17 +201,14 @@ impl Runner {
         let (g_b0, v_b0) = build::initial_base(c);
         let ee = c.orbital.ee_frame.as_str();
         let env = build::environment(c);
-        let mut plant = build::plant(s).map_err(core_at(0.0))?;
         let inner = build::hls(s, method).map_err(core_at(0.0))?;
         let mut hls = Supervisor::new(inner, &s.orbital, &s.facility, ee, c.safety.clone())
             .map_err(|e| {
                 SimError::config(s.path.display().to_string(), format!("`safety`: {e}"))
             })?;
         hls.reset(q0, &qd0, &g_b0, &v_b0).map_err(core_at(0.0))?;
-        let vehicle = plant.base().is_some();
-        let mut sensors = Sensors::new(build::sensor_params(c), q0.len(), c.dt, seed, vehicle);
-        let (w0, _) = plant.external_wrench(&env, 0.0);
-        sensors.start(plant.q(), &qd0, plant.base(), &w0);
+        let vehicle = c.facility.kind != FacilityKind::FixedBase;
+        let watchdog = Watchdog::new(facility.watchdog());
         let reference = Reference::new(
             &s.orbital,
             ee,
@@ -167,9 +234,6 @@ impl Runner {
             seed,
             steps: s.steps(),
             dt: c.dt,
-            meas_delay: Delay::new(c.sensors.measurement_delay, sensors.reading()),
-            cmd_delay: None,
-            command_delay: c.sensors.command_delay,
             obsw,
             out: ObswOutput::new(q0.len()),
             act: Actuation::new(q0.len(), g_b0),
@@ -183,14 +247,14 @@ impl Runner {
             hls_balance: EnergyBalance::default(),
             ref_balance: EnergyBalance::default(),
             env,
-            plant,
-            sensors,
+            facility,
             hls,
             reference,
             log,
             injections: c.faults.clone(),
-            measurement_delay: c.sensors.measurement_delay,
             given: Reading::new(q0.len(), vehicle),
+            current: Reading::new(q0.len(), vehicle),
+            watchdog,
             tau_buf: vec![0.0; q0.len()],
             last_stamp: f64::NEG_INFINITY,
             faults: Vec::new(),
@@ -208,33 +272,41 @@ impl Runner {
     /// The integration work so far of the facility plant and of the reference run.
     pub fn integrator_stats(&self) -> (IntegratorStats, IntegratorStats) {
         (
-            self.plant.integrator_stats(),
+            self.facility.integrator_stats(),
             self.reference.integrator_stats(),
         )
     }
 
-    /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed supervised step.
-    /// Returns the contact and whether a fault was detected in this period.
+    /// The HLS-side half of period `k`: sensing, observe, OBSW, the timed supervised step,
+    /// the command to the facility. Returns the contact and whether a fault was detected in
+    /// this period (or the watchdog stopped the run).
     fn control(
         &mut self,
         k: usize,
         t: f64,
     ) -> Result<((Force, crate::contact::ContactStatus), bool)> {
-        // The measurement was taken `measurement_delay` periods ago.
-        let mut stamp = t - self.measurement_delay as f64 * self.dt;
-        let (w, status) = self.plant.external_wrench(&self.env, t);
-        let reading = self.sensors.sample(self.plant.q(), self.plant.base(), &w);
-        let delayed = self.meas_delay.push(reading);
-        let m = if self.injections.is_empty() {
-            delayed.measurement()
+        let sensed = self.facility.sense(k, t)?;
+        let (mut stamp, contact, missed) = (sensed.stamp, sensed.contact, sensed.missed);
+        if !missed {
+            self.given.copy_in(sensed.reading);
+            self.current.copy_in(sensed.current);
         } else {
-            // What the HLS is given: the delayed reading, corrupted by this period's faults.
-            self.given.copy_in(delayed);
-            for f in self.injections.iter().filter(|f| f.period(self.dt) == k) {
-                corrupt_measurement(f, &mut self.given, &mut stamp, self.last_stamp, self.dt);
+            // A watchdog event: the safe command at once, from the last measurement.
+            let stop = self.watchdog.missed();
+            self.act
+                .copy_from_command(self.hls.hold(&self.given.measurement()));
+            self.facility.command(k, &self.act, true)?;
+            if stop {
+                self.faults.push(self.watchdog.record(t));
             }
-            self.given.measurement()
-        };
+            return Ok((contact, stop));
+        }
+        self.watchdog.received();
+        for f in self.injections.iter().filter(|f| f.period(self.dt) == k) {
+            // What the HLS is given: the delayed reading, corrupted by this period's faults.
+            corrupt_measurement(f, &mut self.given, &mut stamp, self.last_stamp, self.dt);
+        }
+        let m = self.given.measurement();
         if self.hls.observe(&m).is_ok() {
             let state = self.hls.state();
             let command = match lp_at(&self.hls, &mut self.energy_robot, state.q.as_slice()) {
@@ -262,7 +334,8 @@ impl Runner {
             self.faults.push(FaultRecord::new(t, f));
         }
         self.last_stamp = stamp;
-        Ok(((w, status), new_fault))
+        self.facility.command(k, &self.act, false)?;
+        Ok((contact, new_fault))
     }
 
     /// The faults detected so far.
@@ -285,7 +358,7 @@ impl Runner {
         self.reference.observe(&self.env, t)?;
         let facility_momentum = self
             .facility_momentum
-            .of(self.sensors.reading())
+            .of(&self.current)
             .map_err(core_at(t))?;
         let ref_contact = self.reference.contact();
         // The energy balances: a state the model cannot evaluate (a faulty measurement) gives
@@ -298,7 +371,8 @@ impl Runner {
         let ref_ke = self.reference.kinetic_energy().unwrap_or(f64::NAN);
         self.ref_work.hold(self.reference.command());
         let ref_work = self.ref_work.work(self.reference.state(), self.dt);
-        let hls_ext = self.plant.contact_work() - self.hls_balance.exchanged;
+        let truth = self.facility.truth();
+        let hls_ext = truth.map_or(f64::NAN, |x| x.contact_work) - self.hls_balance.exchanged;
         let ref_ext = self.reference.contact_work() - self.ref_balance.exchanged;
         self.hls_balance
             .update(contact.1.power, hls_ke, hls_work, hls_ext);
@@ -324,16 +398,18 @@ impl Runner {
             reference: self.reference.state(),
             obsw: &self.out,
             facility: &self.act,
-            measurement: if self.injections.is_empty() {
-                self.meas_delay.current()
-            } else {
-                &self.given
-            },
+            measurement: &self.given,
             contact,
             ref_contact,
-            plant_q: self.plant.q(),
-            plant_qd: self.plant.qd(),
-            plant_base: self.plant.base(),
+            plant_q: truth.map_or(self.given.q.as_slice(), |x| x.q),
+            plant_qd: truth.map_or(self.given.qd.as_slice(), |x| x.qd),
+            plant_base: truth.map_or(
+                self.given.vehicle.map(|v| BaseState {
+                    pose: v.pose,
+                    twist: v.twist,
+                }),
+                |x| x.base,
+            ),
             facility_momentum,
             passivity: self.hls.passivity().copied(),
             energy: (self.hls_balance, self.ref_balance),
@@ -348,12 +424,7 @@ impl Runner {
                 log.write_fault(f)?;
             }
         }
-        let d = self.command_delay;
-        let delay = self
-            .cmd_delay
-            .get_or_insert_with(|| Delay::new(d, &self.act));
-        let applied = delay.push(&self.act);
-        self.plant.advance(applied, &self.env, t, self.dt)?;
+        self.facility.advance(t, self.dt)?;
         self.reference.advance(&self.env, t, self.dt)?;
         Ok(new_fault)
     }
@@ -395,7 +466,13 @@ impl Runner {
             }
         }
         progress(done);
-        let stats = self.plant.stats();
+        if let Err(e) = self.facility.finish() {
+            if let Some(log) = self.log.take() {
+                let _ = log.finish();
+            }
+            return Err(e);
+        }
+        let stats = self.facility.stats();
         let limits = Limits {
             torque_saturated_steps: stats.torque_saturated,
             vehicle_limited_steps: stats.vehicle_limited,

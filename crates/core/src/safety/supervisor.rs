@@ -149,6 +149,15 @@ impl<H: Hls> Supervisor<H> {
         }
     }
 
+    /// The safe command for the measurement `m` (the last one received), without latching a
+    /// fault: the answer to a watchdog event, a period in which no measurement arrived. The
+    /// next checked step resumes the HLS's own commands (its torque-rate check compares them
+    /// with the HLS's last command, not with this one).
+    pub fn hold(&mut self, m: &Measurement) -> &FacilityCommand {
+        self.safe_command(m);
+        &self.out
+    }
+
     fn safe_command(&mut self, m: &Measurement) {
         let (effort, setpoints) = (&self.chk.effort, self.chk.setpoints);
         self.hold

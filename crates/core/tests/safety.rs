@@ -10,7 +10,7 @@
 mod common;
 
 use common::{lwr4, orbital_lwr4};
-use orbhls_core::algorithms::{aba, generalized_gravity};
+use orbhls_core::algorithms::{aba, crba, generalized_gravity};
 use orbhls_core::hls::{
     FacilityCommand, Hls, HlsConfig, Measurement, ObswCommand, VehicleMap, VehicleMeasurement, M1,
     M2, M3,
@@ -51,6 +51,7 @@ struct Outcome {
     new_fault: bool,
     q: Vec<f64>,
     qd: Vec<f64>,
+    dt: f64,
 }
 
 /// The limits these tests are written for: an inward joint margin, and the torque rate and
@@ -121,6 +122,7 @@ impl Loop {
             new_fault: step.new_fault,
             q: inp.q.clone(),
             qd: inp.qd.clone(),
+            dt: inp.dt,
         };
         self.advance(out.cmd.tau.as_slice());
         out
@@ -163,22 +165,24 @@ impl Loop {
     }
 }
 
-/// `g(q) − D q̇` on the fixed-base LWR-4 (non-finite `q̇` entries count as zero).
-fn gravity_hold(q: &[f64], qd: &[f64]) -> Vec<f64> {
+/// `g(q) − D q̇` on the fixed-base LWR-4 (non-finite `q̇` entries count as zero), each `D_i`
+/// at most `M_ii(q) / (2 dt)` for the control period `dt`.
+fn gravity_hold(q: &[f64], qd: &[f64], dt: f64) -> Vec<f64> {
     let model = lwr4();
     let mut data = Data::new(&model);
     generalized_gravity(&model, &mut data, &Se3::identity(), q).unwrap();
+    crba(&model, &mut data, q).unwrap();
     (0..7)
         .map(|i| {
             let v = if qd[i].is_finite() { qd[i] } else { 0.0 };
-            data.g[i] - DAMPING[i] * v
+            data.g[i] - DAMPING[i].min(data.m[(i, i)] / (2.0 * dt)) * v
         })
         .collect()
 }
 
 /// The safe command is the gravity hold at the measurement, finite and within the limits.
 fn assert_gravity_hold(o: &Outcome) {
-    let want = gravity_hold(&o.q, &o.qd);
+    let want = gravity_hold(&o.q, &o.qd, o.dt);
     let limits = lwr4().limits().to_vec();
     for i in 0..7 {
         let got = o.cmd.tau[i];
@@ -600,7 +604,7 @@ fn momentum_map_jump_beyond_the_applied_wrench() {
                 f => panic!("wrong fault {f:?}"),
             }
             assert_eq!(k, 30);
-            let want = gravity_hold(&q, &qd);
+            let want = gravity_hold(&q, &qd, DT);
             for i in 0..7 {
                 assert!((step.command.tau[i] - want[i]).abs() <= 1e-12);
             }

@@ -46,6 +46,14 @@ pub enum SimError {
         /// The bound on the halvings.
         halvings: u32,
     },
+    /// A network link failed: its socket, its peer or its session.
+    #[error("{link} link: {message}")]
+    Link {
+        /// The link (`arm`, `obsw`).
+        link: &'static str,
+        /// What failed.
+        message: String,
+    },
     /// Writing a log or summary failed.
     #[error("{path}: {message}")]
     Output {
@@ -67,6 +75,13 @@ impl SimError {
     /// A core error at simulated time `t`.
     pub fn core(t: f64, source: orbhls_core::Error) -> Self {
         SimError::Core { t, source }
+    }
+    /// A failure of the `link` link.
+    pub fn link(link: &'static str, message: impl Into<String>) -> Self {
+        SimError::Link {
+            link,
+            message: message.into(),
+        }
     }
     /// True for configuration errors (usage, scenario, model files).
     pub fn is_config(&self) -> bool {

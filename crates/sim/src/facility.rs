@@ -62,6 +62,10 @@ pub trait Facility {
     fn watchdog(&self) -> usize {
         usize::MAX
     }
+    /// The statistics of the facility's link, if it is remote.
+    fn link_summary(&mut self) -> Option<crate::link::LinkSummary> {
+        None
+    }
     /// Ends the session (a remote facility is told the run is over).
     fn finish(&mut self) -> Result<()> {
         Ok(())

@@ -33,6 +33,7 @@ pub mod energy;
 pub mod error;
 pub mod facility;
 pub mod integrator;
+pub mod link;
 pub mod log;
 pub mod metrics;
 pub mod obsw;

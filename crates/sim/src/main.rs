@@ -4,6 +4,9 @@
 //! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N] [--deterministic]
 //! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json] [--deterministic]
 //! orbhls analyze SCENARIO.toml [--delays 0..12] [--at start|goal] [--friction viscous|tangent|none] [--json analysis.json]
+//! orbhls facility serve SCENARIO.toml --bind ADDR [--loss P --duplicate P --reorder P --jitter-us N]
+//! orbhls hls connect SCENARIO.toml --facility ADDR [--obsw ADDR] [--method M] [--summary F] [--out F.mcap]
+//! orbhls obsw serve SCENARIO.toml --bind ADDR
 //! orbhls campaign run|replay|report ...   (the Python package's `python -m orbhls.campaign`)
 //! ```
 //!
@@ -27,6 +30,7 @@ use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::{scenario, SimError};
 
 mod table;
+mod wire;
 
 /// Hardware-in-the-loop simulation of orbital robots on simulated facility manipulators.
 ///
@@ -97,6 +101,21 @@ enum Command {
         /// Write the analysis (with every eigenvalue) as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+    },
+    /// The simulated facility as its own process, on the arm link (`serve`).
+    Facility {
+        #[command(subcommand)]
+        action: wire::FacilityCmd,
+    },
+    /// The HLS against a facility on the arm link (`connect`).
+    Hls {
+        #[command(subcommand)]
+        action: wire::HlsCmd,
+    },
+    /// The scenario's example OBSW as its own process, on the OBSW link (`serve`).
+    Obsw {
+        #[command(subcommand)]
+        action: wire::ObswCmd,
     },
     /// Campaigns of runs (`run FILE --out DIR`, `replay DIR RUN_ID`, `report DIR`): handed to
     /// the orbhls Python package, `python3 -m orbhls.campaign` (the interpreter is
@@ -176,6 +195,15 @@ fn main() -> ExitCode {
             friction,
             json,
         } => analyze(&scenario, delays, at, friction, json).map(|()| false),
+        Command::Facility {
+            action: wire::FacilityCmd::Serve(a),
+        } => wire::facility_serve(&a),
+        Command::Hls {
+            action: wire::HlsCmd::Connect(a),
+        } => wire::hls_connect(&a),
+        Command::Obsw {
+            action: wire::ObswCmd::Serve(a),
+        } => wire::obsw_serve(&a),
         Command::Campaign { args } => return campaign(&args),
     };
     match result {

@@ -139,6 +139,10 @@ pub struct Summary {
     /// when there is one, so that the summary of a nominal run keeps its keys.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultRecord>,
+    /// The network links of the run (the HLS ends of the arm and OBSW links), when it drove
+    /// a remote facility or OBSW.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub links: Vec<crate::link::LinkSummary>,
     /// The HLS's delay compensation (`none`, `prediction`, `passivity`, `both`).
     pub compensation: String,
     /// M1, M3: the HLS's passivity observer over the run.
@@ -383,6 +387,7 @@ impl Metrics {
             limits,
             wall_time_s,
             faults: Vec::new(),
+            links: Vec::new(),
             compensation: String::new(),
             passivity: None,
             contacts: contacts::matched(self.hls_contacts.records(), self.ref_contacts.records()),

@@ -84,6 +84,7 @@ impl Reference {
             .configure(q)
             .and_then(|c| c.with_base_twist(&g_b, &v_b, qd))
             .map_err(core)?;
+        self.obsw.external_wrench(&self.wrench);
         self.obsw
             .command_configured(t, moving.state(), moving.lp(), &mut self.out)
             .map_err(core)?;
@@ -117,6 +118,10 @@ impl Reference {
     /// The integration work so far.
     pub fn integrator_stats(&self) -> IntegratorStats {
         self.robot.integrator_stats()
+    }
+    /// The statistics of the reference OBSW's link, if it is remote (the link is closed).
+    pub fn obsw_link_summary(&mut self) -> Option<crate::link::LinkSummary> {
+        self.obsw.link_summary()
     }
     /// The orbital model (no gravity).
     pub fn model(&self) -> &Model {

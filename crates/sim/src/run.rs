@@ -308,6 +308,7 @@ impl Runner {
         }
         let m = self.given.measurement();
         if self.hls.observe(&m).is_ok() {
+            self.obsw.external_wrench(&m.f_e);
             let state = self.hls.state();
             let command = match lp_at(&self.hls, &mut self.energy_robot, state.q.as_slice()) {
                 Ok(lp) => self.obsw.command_configured(t, state, lp, &mut self.out),
@@ -490,6 +491,14 @@ impl Runner {
             wall,
         );
         summary.faults = std::mem::take(&mut self.faults);
+        summary.links.extend(self.facility.link_summary());
+        summary.links.extend(self.obsw.link_summary());
+        summary
+            .links
+            .extend(self.reference.obsw_link_summary().map(|mut l| {
+                l.link = "reference_obsw".to_string();
+                l
+            }));
         summary.passivity = self.passivity.summary();
         summary.compensation = self.compensation.to_string();
         if self.deterministic {

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::process::Command;
 
 use common::{asset, scenario_path, temp_path};
-use orbhls_core::algorithms::generalized_gravity;
+use orbhls_core::algorithms::{crba, generalized_gravity};
 use orbhls_core::hls::{Compensation, Method};
 use orbhls_core::safety::DEFAULT_DAMPING;
 use orbhls_core::spatial::log_so3;
@@ -447,7 +447,7 @@ fn class_scenario(
 }
 
 /// The safe command for the measurement `m` given in the faulted period: the gravity hold with
-/// the default damping, clamped to the effort limits (zero torque for a non-finite `q`); a
+/// the default damping (at most `M_ii / (2 dt)`), clamped to the effort limits (zero torque for a non-finite `q`); a
 /// position-controlled vehicle holds `hold` (the last valid measured pose) with zero twist; a
 /// wrench-controlled vehicle gets the gravity wrench minus the damping wrench.
 fn assert_safe_command(s: &Scenario, p: &Period, hold: Se3) {
@@ -470,11 +470,14 @@ fn assert_safe_command(s: &Scenario, p: &Period, hold: Se3) {
     };
     let mut data = Data::new(facility);
     generalized_gravity(facility, &mut data, &base, &m.q).unwrap();
+    crba(facility, &mut data, &m.q).unwrap();
     let off = facility.base_dofs();
     for i in 0..m.q.len() {
         let qd = if m.qd[i].is_finite() { m.qd[i] } else { 0.0 };
         let e = facility.limits()[i].effort * c.safety.torque_scale;
-        let want = (data.g[off + i] - DEFAULT_DAMPING * qd).clamp(-e, e);
+        // The damping, at most M_ii / (2 dt): stable over a period on the light wrist joints.
+        let d = DEFAULT_DAMPING.min(data.m[(off + i, off + i)] / (2.0 * c.dt));
+        let want = (data.g[off + i] - d * qd).clamp(-e, e);
         assert!(
             (p.tau[i] - want).abs() <= 1e-12,
             "tau[{i}] = {}, the gravity hold {want}",

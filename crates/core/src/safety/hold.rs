@@ -4,7 +4,7 @@
 
 use nalgebra::DVector;
 
-use crate::algorithms::generalized_gravity;
+use crate::algorithms::{crba, generalized_gravity};
 use crate::data::Data;
 use crate::hls::{FacilityCommand, Measurement};
 use crate::model::Model;
@@ -17,6 +17,8 @@ pub(super) struct SafeHold {
     data: Data,
     pub damping: DVector<f64>,
     vehicle_damping: [f64; 2],
+    /// The control period of the last supervised step (s): it bounds the joint damping.
+    pub dt: Option<f64>,
 }
 
 impl SafeHold {
@@ -26,11 +28,17 @@ impl SafeHold {
             facility: facility.clone(),
             damping,
             vehicle_damping,
+            dt: None,
         }
     }
 
     /// The safe command for the measurement `m` into `out`: `τ = g(q) − D q̇` clamped to
-    /// `effort` (zero torque when `q` is not usable); a vehicle holds `hold_pose` with zero
+    /// `effort` (zero torque when `q` is not usable), with each `D_i` at most
+    /// `M_ii(q) / (2 dt)` once the control period `dt` is known: the damping acts on a
+    /// measured velocity held over the period, `Δq̇_i ≈ −(D_i dt / M_ii) q̇_i`, which past
+    /// `D_i dt / M_ii = 2` reverses and grows the velocity (a light wrist joint at 1 kHz
+    /// reaches it with a few N m s/rad); the bound removes at most half of it per period;
+    /// a vehicle holds `hold_pose` with zero
     /// twist; a wrench-controlled vehicle (`setpoints` false) gets its gravity wrench minus
     /// damping on the measured twist.
     pub fn command(
@@ -63,6 +71,8 @@ impl SafeHold {
         if generalized_gravity(&self.facility, &mut self.data, &base, m.q).is_err() {
             return;
         }
+        let dt = self.dt.filter(|dt| *dt > 0.0 && dt.is_finite());
+        let bounded = dt.is_some() && crba(&self.facility, &mut self.data, m.q).is_ok();
         let g = self.data.g.as_slice();
         let off = self.facility.base_dofs();
         let qd_ok = m.qd.len() == n;
@@ -72,7 +82,13 @@ impl SafeHold {
             } else {
                 0.0
             };
-            let tau = g[off + i] - self.damping[i] * qd;
+            let d = match (bounded, dt) {
+                (true, Some(dt)) => {
+                    self.damping[i].min(self.data.m[(off + i, off + i)] / (2.0 * dt))
+                }
+                _ => self.damping[i],
+            };
+            let tau = g[off + i] - d * qd;
             let e = effort[i];
             out.tau[i] = if tau.is_finite() {
                 tau.clamp(-e, e)

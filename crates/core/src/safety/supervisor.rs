@@ -130,6 +130,9 @@ impl<H: Hls> Supervisor<H> {
     }
 
     fn supervise(&mut self, t: Option<f64>, m: &Measurement, c: &ObswCommand, dt: f64) -> Step<'_> {
+        if dt > 0.0 && dt.is_finite() {
+            self.hold.dt = Some(dt);
+        }
         let was_latched = self.fault.is_some();
         if !was_latched {
             if let Err(f) = self.nominal(t, m, c, dt) {

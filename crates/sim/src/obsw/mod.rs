@@ -81,6 +81,15 @@ pub trait Obsw {
         let _ = lp;
         self.command(t, s, out)
     }
+    /// The measured external wrench at the end-effector (in its frame), given before each
+    /// command; the examples do not read it, the OBSW link sends it.
+    fn external_wrench(&mut self, f_e: &Force) {
+        let _ = f_e;
+    }
+    /// The statistics of the link to a remote OBSW, at the end of a run (none in-process).
+    fn link_summary(&mut self) -> Option<crate::link::LinkSummary> {
+        None
+    }
 }
 
 /// The quintic time scaling `s = 10τ³ − 15τ⁴ + 6τ⁵`, `τ = (t − t0)/T` clamped to [0, 1]:

@@ -1,0 +1,276 @@
+//! The facility end of the arm link: the simulated facility as the clock master, in real
+//! time at the scenario's period, as a robot controller runs its FRI-like interface.
+//!
+//! It waits for the HLS's hello, then every cycle `k` (at `start + k dt`): samples its
+//! sensors, sends the reading (sequence `k`), waits for the answer echoing `k` until
+//! [`ServeOptions::answer_window`] of the period has passed, applies it (or holds the last
+//! command: a missed answer) and integrates the plant over the period. After the last cycle,
+//! or when the HLS has not answered [`ServeOptions::watchdog`] cycles in a row, it says
+//! goodbye. Seeded network faults ([`NetFaults`]) act on the readings it sends (loss,
+//! duplication, reordering, jitter) and on the commands it receives (loss).
+
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use super::codec::{
+    encode_control, peek_header, ArmCommand, ArmState, Arrival, Kind, LinkCounters, SeqTracker,
+};
+use super::netem::{Impairer, NetFaultCounts, NetFaults};
+use super::socket::{recv_from_until, sleep_until, RECV_BUFFER};
+use super::timing::{LinkSummary, LinkTiming};
+use crate::error::{Result, SimError};
+use crate::facility::{Facility, SimulatedFacility};
+use crate::plant::{Actuation, PlantStats};
+use crate::run::Runner;
+use crate::scenario::Scenario;
+
+/// How the facility serves.
+#[derive(Clone, Copy, Debug)]
+pub struct ServeOptions {
+    /// Seed of the sensor noise (default: the scenario's).
+    pub seed: Option<u64>,
+    /// Faults injected on the link.
+    pub faults: NetFaults,
+    /// Seed of the injected faults.
+    pub fault_seed: u64,
+    /// Cycles in a row without an answer after which the facility stops.
+    pub watchdog: usize,
+    /// How long the facility waits for an answer, as a fraction of the period.
+    pub answer_window: f64,
+    /// How long to wait for the HLS's hello.
+    pub wait: Duration,
+}
+
+impl Default for ServeOptions {
+    fn default() -> Self {
+        Self {
+            seed: None,
+            faults: NetFaults::default(),
+            fault_seed: 0,
+            watchdog: 100,
+            answer_window: 0.8,
+            wait: Duration::from_secs(30),
+        }
+    }
+}
+
+/// What a facility session did (JSON).
+#[derive(Clone, Debug, Serialize)]
+pub struct FacilitySummary {
+    /// The scenario.
+    pub scenario: String,
+    /// Cycles run.
+    pub cycles: usize,
+    /// Cycles of the scenario.
+    pub steps: usize,
+    /// Why the session ended: `complete`, `hls_goodbye` or `watchdog`.
+    pub end: String,
+    /// The facility end of the arm link.
+    pub link: LinkSummary,
+    /// What the injected faults did.
+    pub injected: NetFaultCounts,
+    /// The limits the plant hit.
+    pub torque_saturated_steps: usize,
+}
+
+/// The facility end's state for one session.
+struct Session {
+    sock: UdpSocket,
+    peer: SocketAddr,
+    reading: ArmState,
+    cmd: ArmCommand,
+    act: Actuation,
+    buf: Vec<u8>,
+    tx: Vec<u8>,
+    tracker: SeqTracker,
+    counters: LinkCounters,
+    timing: LinkTiming,
+    impair: Impairer,
+}
+
+/// Serves scenario `s` on the bound socket `sock` until the session ends.
+pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<FacilitySummary> {
+    let c = &s.config;
+    if c.facility.kind != crate::scenario::config::FacilityKind::FixedBase {
+        return Err(SimError::link(
+            "arm",
+            "`facility serve` drives the fixed-base facility; the vehicle link is not served yet",
+        ));
+    }
+    let n = c.orbital.q0.len();
+    let mut facility = Runner::simulated_facility(s, opts.seed.unwrap_or(c.seed))?;
+    let peer = wait_for_hello(&sock, opts.wait)?;
+    let mut session = Session {
+        sock,
+        peer,
+        reading: ArmState::new(n),
+        cmd: ArmCommand::new(n),
+        act: Actuation::new(n, orbhls_core::Se3::identity()),
+        buf: vec![0; RECV_BUFFER],
+        tx: vec![0; RECV_BUFFER],
+        tracker: SeqTracker::new(),
+        counters: LinkCounters::default(),
+        timing: LinkTiming::new(s.steps(), c.dt),
+        impair: Impairer::new(opts.faults, opts.fault_seed),
+    };
+    session.reading.has_qd = true;
+    let (cycles, end) = session.run(&mut facility, s.steps(), c.dt, opts)?;
+    session.goodbye(n);
+    let stats: PlantStats = facility.stats();
+    let cycles_u = cycles as u64;
+    Ok(FacilitySummary {
+        scenario: s.name.clone(),
+        cycles,
+        steps: s.steps(),
+        end: end.to_string(),
+        injected: session.impair.counts(),
+        link: session
+            .timing
+            .summary("arm", session.peer.to_string(), cycles_u, session.counters),
+        torque_saturated_steps: stats.torque_saturated,
+    })
+}
+
+/// The first hello's sender.
+fn wait_for_hello(sock: &UdpSocket, wait: Duration) -> Result<SocketAddr> {
+    let until = Instant::now() + wait;
+    let mut buf = vec![0; RECV_BUFFER];
+    while let Some((len, from)) = recv_from_until(sock, &mut buf, until) {
+        if matches!(peek_header(&buf[..len]), Ok(h) if h.kind == Kind::Hello) {
+            return Ok(from);
+        }
+    }
+    Err(SimError::link(
+        "arm",
+        format!("no HLS said hello within {:.1} s", wait.as_secs_f64()),
+    ))
+}
+
+impl Session {
+    /// The real-time cycles; returns the cycles run and why they ended.
+    fn run(
+        &mut self,
+        facility: &mut SimulatedFacility,
+        steps: usize,
+        dt: f64,
+        opts: &ServeOptions,
+    ) -> Result<(usize, &'static str)> {
+        let start = Instant::now();
+        let mut in_row = 0;
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let due = start + Duration::from_secs_f64(t);
+            self.idle_until(due);
+            let sent = self.send_reading(facility, k, t)?;
+            let window = due + Duration::from_secs_f64(opts.answer_window * dt);
+            match self.wait_answer(k as u32, window) {
+                Answer::Command => {
+                    in_row = 0;
+                    self.timing.answered(sent.elapsed().as_secs_f64() * 1e6);
+                    self.act.tau.copy_from_slice(&self.cmd.tau);
+                }
+                Answer::Missed => {
+                    // The last command is held.
+                    self.counters.missed += 1;
+                    in_row += 1;
+                }
+                Answer::Goodbye => return Ok((k, "hls_goodbye")),
+            }
+            facility.command(k, &self.act, false)?;
+            facility.advance(t, dt)?;
+            if in_row >= opts.watchdog {
+                return Ok((k + 1, "watchdog"));
+            }
+        }
+        Ok((steps, "complete"))
+    }
+
+    /// Sends the queued (delayed) packets until `t`.
+    fn idle_until(&mut self, t: Instant) {
+        while let Some(due) = self.impair.next_due().filter(|d| *d < t) {
+            sleep_until(due);
+            self.impair.flush(&self.sock, self.peer);
+        }
+        sleep_until(t);
+    }
+
+    /// Samples the facility and sends reading `k`; returns when it was sent.
+    fn send_reading(&mut self, f: &mut SimulatedFacility, k: usize, t: f64) -> Result<Instant> {
+        let sensed = f.sense(k, t)?;
+        self.reading.q.copy_from_slice(&sensed.reading.q);
+        self.reading.qd.copy_from_slice(&sensed.reading.qd);
+        self.reading.wrench = sensed.reading.f_e;
+        // The cycle's time on the facility's clock (the reading may be older: the scenario's
+        // measurement delay); the HLS checks that it advances.
+        let _ = sensed.stamp;
+        let stamp_ns = (t * 1e9).round() as u64;
+        self.reading.tau_measured.copy_from_slice(&f.applied().tau);
+        let len = self
+            .reading
+            .encode(k as u32, stamp_ns, &mut self.tx)
+            .map_err(|e| SimError::link("arm", e.to_string()))?;
+        self.impair.send(&self.sock, self.peer, &self.tx[..len]);
+        Ok(Instant::now())
+    }
+
+    /// Waits for the command echoing `k` until `window`.
+    fn wait_answer(&mut self, k: u32, window: Instant) -> Answer {
+        loop {
+            let until = self.impair.next_due().map_or(window, |d| d.min(window));
+            match recv_from_until(&self.sock, &mut self.buf, until) {
+                Some((len, _)) => {
+                    if let Some(a) = self.take(len, k) {
+                        return a;
+                    }
+                }
+                None if Instant::now() >= window => return Answer::Missed,
+                None => self.impair.flush(&self.sock, self.peer),
+            }
+        }
+    }
+
+    /// One received packet while waiting for the answer to `k`.
+    fn take(&mut self, len: usize, k: u32) -> Option<Answer> {
+        self.counters.received += 1;
+        if self.impair.drop_incoming() {
+            return None;
+        }
+        let bytes = &self.buf[..len];
+        match self.cmd.decode(bytes) {
+            Ok(h) => {
+                let a = self.tracker.classify(h.seq);
+                match a {
+                    Arrival::Duplicate | Arrival::Stale => self.counters.arrival(a),
+                    _ if h.seq == k => {
+                        self.counters.accepted += 1;
+                        return Some(Answer::Command);
+                    }
+                    _ => self.counters.late += 1,
+                }
+            }
+            Err(e) => match peek_header(bytes) {
+                Ok(h) if h.kind == Kind::Bye => return Some(Answer::Goodbye),
+                Ok(h) if h.kind == Kind::Hello => {}
+                _ => self.counters.bad(&e),
+            },
+        }
+        None
+    }
+
+    fn goodbye(&mut self, n: usize) {
+        if let Ok(len) = encode_control(Kind::Bye, 0, n as u16, 0, &mut self.tx) {
+            for _ in 0..3 {
+                let _ = self.sock.send_to(&self.tx[..len], self.peer);
+            }
+        }
+    }
+}
+
+/// The outcome of waiting for an answer.
+enum Answer {
+    Command,
+    Missed,
+    Goodbye,
+}

@@ -15,17 +15,21 @@
 //! - [`analysis`]: the fixed-base M1 loop linearized at rest, its spectrum against the loop
 //!   delay;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
-//!   [`passivity`]: the passivity observer over a run; [`log`]: MCAP logs.
+//!   [`passivity`]: the passivity observer over a run; [`log`]: MCAP logs;
+//! - [`realtime`]: real-time settings of a loop thread and its timing; [`budget`]: the step
+//!   time of a modality at a control rate under those settings.
 //!
 //! Conventions are the core's: twists `[v; ω]` linear first, wrenches `[f; n]` force first,
 //! body frames. The lab frame of a vehicle facility is the inertial frame of the orbital robot;
 //! the fixed-base facility has no lab-fixed client (the spacecraft exists only in software).
-#![forbid(unsafe_code)]
+// Unsafe code only in `realtime`, where it calls the C library (each block with its SAFETY).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the subscripts of the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+pub mod budget;
 pub mod contact;
 pub mod energy;
 pub mod error;
@@ -35,6 +39,7 @@ pub mod metrics;
 pub mod obsw;
 pub mod passivity;
 pub mod plant;
+pub mod realtime;
 pub mod reference;
 pub mod run;
 pub mod scenario;

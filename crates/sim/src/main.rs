@@ -98,6 +98,10 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Time the HLS step at a control rate under real-time settings (SCHED_FIFO, mlockall,
+    /// CPU affinity): p50, p99, p99.9 and max of the step time, deadline misses and page
+    /// faults.
+    Budget(orbhls_sim::budget::BudgetArgs),
     /// Campaigns of runs (`run FILE --out DIR`, `replay DIR RUN_ID`, `report DIR`): handed to
     /// the orbhls Python package, `python3 -m orbhls.campaign` (the interpreter is
     /// `$ORBHLS_PYTHON` when set), which runs them on local cores or on a Dask cluster.
@@ -176,6 +180,7 @@ fn main() -> ExitCode {
             friction,
             json,
         } => analyze(&scenario, delays, at, friction, json).map(|()| false),
+        Command::Budget(args) => orbhls_sim::budget::command(&args).map(|()| false),
         Command::Campaign { args } => return campaign(&args),
     };
     match result {

@@ -10,7 +10,8 @@
 //! longer than the stretch).
 //! Each period's step is timed, `observe` plus the supervised `step_at` with the recorded
 //! OBSW command, and a period whose step ends after its deadline (the end of the period) is
-//! a deadline miss. The HLS is given the scenario's own `dt` and timestamps, so that it
+//! a deadline miss; the wake-up latency (from the release to the start of the step) is
+//! recorded too, since a late wake-up can make a miss of a short step. The HLS is given the scenario's own `dt` and timestamps, so that it
 //! integrates the same states as the recorded run: the wall-clock rate changes when the
 //! step runs, not what it computes. The loop neither allocates nor locks; page faults are
 //! counted over the loop alone.
@@ -84,6 +85,11 @@ pub struct BudgetReport {
     pub mean_us: f64,
     /// Steps that ended after their period's deadline.
     pub deadline_misses: u64,
+    /// 99th percentile of the wake-up latency, from a period's release to the start of its
+    /// step (µs).
+    pub wakeup_p99_us: f64,
+    /// Longest wake-up latency (µs).
+    pub wakeup_max_us: f64,
     /// Minor plus major page faults of the loop's thread during the loop (`None`: not
     /// available on this platform).
     pub page_faults: Option<u64>,
@@ -161,6 +167,7 @@ pub struct BudgetLoop {
     period_ns: u64,
     steps: u64,
     histogram: LatencyHistogram,
+    wakeup: LatencyHistogram,
 }
 
 fn option_error(s: &Scenario, message: String) -> SimError {
@@ -222,6 +229,7 @@ impl BudgetLoop {
             period_ns: ((1e9 / rate).round() as u64).max(1),
             steps: steps as u64,
             histogram: LatencyHistogram::new(),
+            wakeup: LatencyHistogram::new(),
         };
         this.reset()?;
         Ok(this)
@@ -242,6 +250,11 @@ impl BudgetLoop {
         &self.histogram
     }
 
+    /// The wake-up latencies (release to start of the step) of the last [`BudgetLoop::run`].
+    pub fn wakeup(&self) -> &LatencyHistogram {
+        &self.wakeup
+    }
+
     fn reset(&mut self) -> Result<()> {
         let (q, qd, g_b, v_b) = &self.initial;
         self.hls
@@ -252,6 +265,8 @@ impl BudgetLoop {
     /// The timed loop (see the module documentation): allocates nothing.
     pub fn run(&mut self) -> Result<LoopCounts> {
         self.histogram.clear();
+        self.wakeup.clear();
+        let period_ns = self.period_ns;
         let mut counts = LoopCounts::default();
         let faults_before = self.hls.fault_count();
         let pf_before = faults::page_faults();
@@ -267,12 +282,14 @@ impl BudgetLoop {
                 rec,
                 dt,
                 histogram,
+                wakeup,
                 ..
             } = self;
             let periods = rec.readings.iter().zip(&rec.commands).take(left);
             for (i, (r, o)) in periods.enumerate() {
                 let deadline = ticker.wait();
                 let start = clock::now_ns();
+                wakeup.record_ns(start.saturating_sub(deadline.saturating_sub(period_ns)));
                 supervised_period(hls, r, o, i as f64 * *dt, *dt);
                 let end = clock::now_ns();
                 histogram.record_ns(end.saturating_sub(start));
@@ -326,6 +343,8 @@ pub fn budget(s: &Scenario, opts: &BudgetOptions) -> Result<BudgetReport> {
         max_us: h.max_us(),
         mean_us: h.mean_us(),
         deadline_misses: counts.deadline_misses,
+        wakeup_p99_us: l.wakeup().percentile_us(0.99),
+        wakeup_max_us: l.wakeup().max_us(),
         page_faults: counts.page_faults,
         policy: rt.policy,
         priority: rt.priority,
@@ -354,6 +373,8 @@ impl BudgetReport {
             ("max", format!("{:.2} µs", self.max_us)),
             ("mean", format!("{:.2} µs", self.mean_us)),
             ("deadline misses", self.deadline_misses.to_string()),
+            ("wake-up p99", format!("{:.2} µs", self.wakeup_p99_us)),
+            ("wake-up max", format!("{:.2} µs", self.wakeup_max_us)),
             ("page faults", opt(self.page_faults.map(|p| p.to_string()))),
             ("policy", self.policy.to_string()),
             ("priority", opt(self.priority.map(|p| p.to_string()))),

@@ -56,6 +56,8 @@ fn check_report(v: &serde_json::Value, rate: f64, steps: u64) {
     assert!(v["machine"]["logical_cores"].as_u64().unwrap() >= 1);
     assert!(v["kernel"]["release"].is_string());
     assert!(v["warnings"].is_array());
+    let (w99, wmax) = (f("wakeup_p99_us"), f("wakeup_max_us"));
+    assert!(0.0 <= w99 && w99 <= wmax, "{w99} {wmax}");
 }
 
 #[test]

@@ -35,4 +35,5 @@ fn the_timed_loop_does_not_allocate() {
     let counts = counts.unwrap();
     assert_eq!((counts.steps, counts.safety_faults), (200, 0));
     assert_eq!(l.histogram().count(), 200);
+    assert_eq!(l.wakeup().count(), 200);
 }

@@ -1,8 +1,8 @@
 //! A periodic ticker with absolute deadlines on `CLOCK_MONOTONIC`: period `k` is released at
 //! `t₀ + k T` and due at `t₀ + (k + 1) T`; [`Ticker::wait`] sleeps until the next release with
 //! `clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)`, so that the schedule does not drift
-//! with the time the loop takes. A late loop is not given extra periods: the releases that
-//! have passed return at once.
+//! with the time the loop takes. After a late period the schedule is kept, not shifted: the
+//! releases that have passed return at once, and the loop catches up.
 #![allow(unsafe_code)]
 
 /// Nanoseconds per second.

@@ -7,6 +7,7 @@
 //! orbhls facility serve SCENARIO.toml --bind ADDR [--loss P --duplicate P --reorder P --jitter-us N]
 //! orbhls hls connect SCENARIO.toml --facility ADDR [--obsw ADDR] [--method M] [--summary F] [--out F.mcap]
 //! orbhls obsw serve SCENARIO.toml --bind ADDR
+//! orbhls budget SCENARIO.toml --method M --rate HZ --seconds S [--json F] [--priority P] [--cpu N]
 //! orbhls campaign run|replay|report ...   (the Python package's `python -m orbhls.campaign`)
 //! ```
 //!
@@ -117,6 +118,10 @@ enum Command {
         #[command(subcommand)]
         action: wire::ObswCmd,
     },
+    /// Time the HLS step at a control rate under real-time settings (SCHED_FIFO, mlockall,
+    /// CPU affinity): p50, p99, p99.9 and max of the step time, deadline misses and page
+    /// faults.
+    Budget(orbhls_sim::budget::BudgetArgs),
     /// Campaigns of runs (`run FILE --out DIR`, `replay DIR RUN_ID`, `report DIR`): handed to
     /// the orbhls Python package, `python3 -m orbhls.campaign` (the interpreter is
     /// `$ORBHLS_PYTHON` when set), which runs them on local cores or on a Dask cluster.
@@ -204,6 +209,7 @@ fn main() -> ExitCode {
         Command::Obsw {
             action: wire::ObswCmd::Serve(a),
         } => wire::obsw_serve(&a),
+        Command::Budget(args) => orbhls_sim::budget::command(&args).map(|()| false),
         Command::Campaign { args } => return campaign(&args),
     };
     match result {

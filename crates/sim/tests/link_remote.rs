@@ -298,7 +298,6 @@ fn dropped_readings_during_the_motion_get_safe_commands_and_the_run_goes_on() {
     assert_eq!(linked.links[0].packets.missed, 3);
     let (a, b) = (linked.tracking_error.q_max, clean.tracking_error.q_max);
     println!("q_max {a:e} with the drops, {b:e} without");
-    // Measured: 1.3 % more; a safe command that drove the wrist (an undamped hold) would not
-    // stay within 5 %.
+    // Measured: 1.3 % more than without the drops.
     assert!(a <= 1.05 * b, "q_max {a} against {b}");
 }

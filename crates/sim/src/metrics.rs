@@ -143,6 +143,9 @@ pub struct Summary {
     /// a remote facility or OBSW.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub links: Vec<crate::link::LinkSummary>,
+    /// The real-time settings of a link session's loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub realtime: Option<crate::realtime::RealtimeReport>,
     /// The HLS's delay compensation (`none`, `prediction`, `passivity`, `both`).
     pub compensation: String,
     /// M1, M3: the HLS's passivity observer over the run.
@@ -388,6 +391,7 @@ impl Metrics {
             wall_time_s,
             faults: Vec::new(),
             links: Vec::new(),
+            realtime: None,
             compensation: String::new(),
             passivity: None,
             contacts: contacts::matched(self.hls_contacts.records(), self.ref_contacts.records()),

@@ -12,11 +12,40 @@ use orbhls_sim::link::{
     ServeOptions,
 };
 use orbhls_sim::obsw::Obsw;
+use orbhls_sim::realtime::{self, RealtimeConfig, RealtimeReport};
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario::{self, build};
 use orbhls_sim::SimError;
 
 use crate::{parse_method, report_faults, table, write_json};
+
+/// The real-time settings of a link process's loop.
+#[derive(Args, Debug)]
+pub struct RealtimeArgs {
+    /// SCHED_FIFO at this priority (1 to 99) when permitted; ordinary scheduling with a
+    /// warning otherwise.
+    #[arg(long)]
+    priority: Option<i32>,
+    /// Pin the loop to this logical CPU.
+    #[arg(long)]
+    cpu: Option<usize>,
+    /// Do not lock the process's memory (mlockall).
+    #[arg(long)]
+    no_mlock: bool,
+}
+
+/// Applies `a` to the calling thread; prints what could not be applied.
+fn apply_realtime(a: &RealtimeArgs) -> RealtimeReport {
+    let report = realtime::apply(&RealtimeConfig {
+        lock_memory: !a.no_mlock,
+        priority: a.priority,
+        cpu: a.cpu,
+    });
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    report
+}
 
 /// `orbhls facility ...`
 #[derive(Subcommand, Debug)]
@@ -61,6 +90,8 @@ pub struct FacilityServe {
     /// Write the facility's session summary as JSON.
     #[arg(long)]
     summary: Option<PathBuf>,
+    #[command(flatten)]
+    realtime: RealtimeArgs,
 }
 
 /// `orbhls hls ...`
@@ -105,6 +136,8 @@ pub struct HlsConnect {
     /// Seconds to wait for the facility's first reading.
     #[arg(long, default_value_t = 10.0)]
     connect_timeout_s: f64,
+    #[command(flatten)]
+    realtime: RealtimeArgs,
 }
 
 /// `orbhls obsw ...`
@@ -164,7 +197,9 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         ..ServeOptions::default()
     };
     let sock = bind(a.bind, "arm")?;
-    let summary = serve(&s, sock, &opts)?;
+    let rt = apply_realtime(&a.realtime);
+    let mut summary = serve(&s, sock, &opts)?;
+    summary.realtime = rt;
     println!(
         "facility: {} cycles of {} ({}), answers {:.1} %, round trip p50 {:.0} us, p99 {:.0} us, missed {}",
         summary.cycles,
@@ -206,7 +241,7 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
             timeout: 0.5,
             watchdog: a.watchdog,
         };
-        Ok(Box::new(RemoteObsw::new(n, c.dt, s.steps(), opts)?))
+        Ok(Box::new(RemoteObsw::new(n, c.dt, opts)?))
     };
     let example = || build::obsw(&s).map_err(|e| SimError::core(0.0, e));
     let obsw = a.obsw.map_or_else(example, remote)?;
@@ -219,7 +254,9 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
     };
     let facility = RemoteFacility::new(n, c.dt, s.steps(), arm)?;
     let runner = Runner::with_facility(&s, &opts, obsw, reference_obsw, Box::new(facility))?;
-    let summary = runner.run(|_| {})?;
+    let rt = apply_realtime(&a.realtime);
+    let mut summary = runner.run(|_| {})?;
+    summary.realtime = Some(rt);
     print!("{}", table::single(&summary));
     for l in &summary.links {
         println!(

@@ -11,7 +11,7 @@ use orbhls_core::{Force, OrbitalState};
 use super::codec::{
     encode_control, peek_header, Arrival, Kind, LinkCounters, ObswAnswer, ObswState, SeqTracker,
 };
-use super::socket::{recv_from_until, recv_until, RECV_BUFFER};
+use super::socket::{nonblocking, recv_from_until, recv_until, RECV_BUFFER};
 use super::timing::{LinkSummary, LinkTiming};
 use crate::error::{Result, SimError};
 use crate::obsw::{Obsw, ObswOutput};
@@ -47,10 +47,11 @@ pub struct RemoteObsw {
 }
 
 impl RemoteObsw {
-    /// The HLS end for `n` joints at period `dt`, for up to `steps` periods.
-    pub fn new(n: usize, dt: f64, steps: usize, opts: ObswLinkOptions) -> Result<Self> {
+    /// The HLS end for `n` joints at period `dt`.
+    pub fn new(n: usize, dt: f64, opts: ObswLinkOptions) -> Result<Self> {
         let sock = UdpSocket::bind(opts.bind)
             .map_err(|e| SimError::link("obsw", format!("cannot bind {}: {e}", opts.bind)))?;
+        nonblocking(&sock, "obsw")?;
         Ok(Self {
             sock,
             opts,
@@ -62,7 +63,7 @@ impl RemoteObsw {
             seq: 0,
             tracker: SeqTracker::new(),
             counters: LinkCounters::default(),
-            timing: LinkTiming::new(steps, dt),
+            timing: LinkTiming::new(dt),
             in_row: 0,
             cycles: 0,
         })
@@ -88,7 +89,7 @@ impl RemoteObsw {
                     self.tracker.classify(h.seq);
                     self.counters.accepted += 1;
                     self.timing.arrival(Instant::now(), 1);
-                    self.timing.answered(sent.elapsed().as_secs_f64() * 1e6);
+                    self.timing.answered(sent.elapsed());
                     return true;
                 }
                 Ok(h) => match self.tracker.classify(h.seq) {
@@ -180,6 +181,7 @@ pub fn serve_obsw(
     wait: Duration,
     idle: Duration,
 ) -> Result<ObswServeSummary> {
+    nonblocking(sock, "obsw")?;
     let mut msg = ObswState::new(n);
     let mut answer = ObswAnswer::new(n);
     let mut out = ObswOutput::new(n);

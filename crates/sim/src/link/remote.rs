@@ -17,7 +17,7 @@ use orbhls_core::Force;
 use super::codec::{
     encode_control, peek_header, ArmCommand, ArmState, Arrival, Kind, LinkCounters, SeqTracker,
 };
-use super::socket::{recv_until, RECV_BUFFER};
+use super::socket::{nonblocking, recv_until, RECV_BUFFER};
 use super::timing::{LinkSummary, LinkTiming};
 use crate::contact::ContactStatus;
 use crate::error::{Result, SimError};
@@ -87,6 +87,7 @@ impl RemoteFacility {
     pub fn new(n: usize, dt: f64, steps: usize, opts: ArmLinkOptions) -> Result<Self> {
         let sock = UdpSocket::bind(opts.bind)
             .map_err(|e| SimError::link("arm", format!("cannot bind {}: {e}", opts.bind)))?;
+        nonblocking(&sock, "arm")?;
         Ok(Self {
             sock,
             peer: opts.facility,
@@ -104,7 +105,7 @@ impl RemoteFacility {
             out: vec![0; RECV_BUFFER],
             seq: SeqTracker::new(),
             counters: LinkCounters::default(),
-            timing: LinkTiming::new(steps, dt),
+            timing: LinkTiming::new(dt),
             last: None,
             answer_for: None,
             ended: false,
@@ -241,14 +242,20 @@ impl RemoteFacility {
         false
     }
 
-    /// The latest time the reading of cycle `k` is waited for.
+    /// The latest time the reading of cycle `k` is waited for: its expected arrival (the
+    /// last accepted reading's plus the cycles since) and the slack, and never less than half
+    /// a period from now, so that after a stall of the facility the HLS does not run through
+    /// its cycles ahead of it.
     fn deadline(&self, k: u32) -> Instant {
         let slack = Duration::from_secs_f64(self.opts.slack * self.dt);
+        let now = Instant::now();
         match self.last {
             Some((j, at)) => {
-                at + Duration::from_secs_f64(f64::from(k.saturating_sub(j)) * self.dt) + slack
+                let cycles = f64::from(k.saturating_sub(j));
+                let expected = at + Duration::from_secs_f64(cycles * self.dt) + slack;
+                expected.max(now + Duration::from_secs_f64(0.5 * self.dt))
             }
-            None => Instant::now() + self.opts.connect_timeout,
+            None => now + self.opts.connect_timeout,
         }
     }
 
@@ -308,7 +315,7 @@ impl Facility for RemoteFacility {
         let _ = self.sock.send_to(&self.out[..len], self.peer);
         self.counters.answered += 1;
         if let Some((_, at)) = self.answer_for.take() {
-            self.timing.answered(at.elapsed().as_secs_f64() * 1e6);
+            self.timing.answered(at.elapsed());
         }
         Ok(())
     }

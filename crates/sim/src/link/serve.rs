@@ -18,7 +18,7 @@ use super::codec::{
     encode_control, peek_header, ArmCommand, ArmState, Arrival, Kind, LinkCounters, SeqTracker,
 };
 use super::netem::{Impairer, NetFaultCounts, NetFaults};
-use super::socket::{recv_from_until, sleep_until, RECV_BUFFER};
+use super::socket::{nonblocking, recv_from_until, sleep_until, RECV_BUFFER};
 use super::timing::{LinkSummary, LinkTiming};
 use crate::error::{Result, SimError};
 use crate::facility::{Facility, SimulatedFacility};
@@ -73,6 +73,8 @@ pub struct FacilitySummary {
     pub injected: NetFaultCounts,
     /// The limits the plant hit.
     pub torque_saturated_steps: usize,
+    /// The real-time settings of the loop.
+    pub realtime: crate::realtime::RealtimeReport,
 }
 
 /// The facility end's state for one session.
@@ -99,6 +101,7 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
             "`facility serve` drives the fixed-base facility; the vehicle link is not served yet",
         ));
     }
+    nonblocking(&sock, "arm")?;
     let n = c.orbital.q0.len();
     let mut facility = Runner::simulated_facility(s, opts.seed.unwrap_or(c.seed))?;
     let peer = wait_for_hello(&sock, opts.wait)?;
@@ -112,7 +115,7 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
         tx: vec![0; RECV_BUFFER],
         tracker: SeqTracker::new(),
         counters: LinkCounters::default(),
-        timing: LinkTiming::new(s.steps(), c.dt),
+        timing: LinkTiming::new(c.dt),
         impair: Impairer::new(opts.faults, opts.fault_seed),
     };
     session.reading.has_qd = true;
@@ -130,6 +133,7 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
             .timing
             .summary("arm", session.peer.to_string(), cycles_u, session.counters),
         torque_saturated_steps: stats.torque_saturated,
+        realtime: Default::default(),
     })
 }
 
@@ -168,7 +172,7 @@ impl Session {
             match self.wait_answer(k as u32, window) {
                 Answer::Command => {
                     in_row = 0;
-                    self.timing.answered(sent.elapsed().as_secs_f64() * 1e6);
+                    self.timing.answered(sent.elapsed());
                     self.act.tau.copy_from_slice(&self.cmd.tau);
                 }
                 Answer::Missed => {

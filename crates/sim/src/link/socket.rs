@@ -1,10 +1,11 @@
 //! Receiving with a deadline on a UDP socket, without allocation.
 
-use std::io::ErrorKind;
 use std::net::{SocketAddr, UdpSocket};
+use std::os::fd::AsRawFd;
 use std::time::{Duration, Instant};
 
 use super::codec::MAX_PACKET;
+use crate::realtime::poll::wait_readable;
 
 /// The receive buffer's length: longer than any valid packet, so that an oversized one is
 /// seen as such (a datagram longer than the buffer is cut to it, still oversized).
@@ -12,28 +13,31 @@ pub const RECV_BUFFER: usize = 2 * MAX_PACKET;
 
 /// The next datagram into `buf` before `deadline`: its length and sender, or `None` at the
 /// deadline. A datagram already queued is returned even after the deadline (the caller
-/// judges its sequence number). Errors of earlier sends reported by the socket (a closed
-/// peer port) are skipped.
+/// judges its sequence number). The socket must be non-blocking ([`nonblocking`]); the wait
+/// is `ppoll`'s, precise to the timer's resolution. Errors of earlier sends reported by the
+/// socket (a closed peer port) are skipped.
 pub fn recv_from_until(
     sock: &UdpSocket,
     buf: &mut [u8],
     deadline: Instant,
 ) -> Option<(usize, SocketAddr)> {
     loop {
-        let left = deadline
-            .checked_duration_since(Instant::now())
-            .unwrap_or_default();
-        // A zero timeout would mean "block forever": past the deadline, a 1 µs poll.
-        let _ = sock.set_read_timeout(Some(left.max(Duration::from_micros(1))));
-        match sock.recv_from(buf) {
-            Ok(got) => return Some(got),
-            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
-                return None
-            }
-            Err(_) if Instant::now() < deadline => continue,
-            Err(_) => return None,
+        if let Ok(got) = sock.recv_from(buf) {
+            return Some(got);
         }
+        let left = deadline.checked_duration_since(Instant::now())?;
+        if left.is_zero() {
+            return None;
+        }
+        wait_readable(sock.as_raw_fd(), left);
     }
+}
+
+/// Makes `sock` non-blocking, as [`recv_from_until`] needs.
+pub fn nonblocking(sock: &UdpSocket, link: &'static str) -> crate::Result<()> {
+    sock.set_nonblocking(true).map_err(|e| {
+        crate::SimError::link(link, format!("cannot make the socket non-blocking: {e}"))
+    })
 }
 
 /// As [`recv_from_until`], the length only.

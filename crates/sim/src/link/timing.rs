@@ -1,10 +1,11 @@
 //! Link statistics in the words FRI users know: answer rate, latency, jitter, missed packets.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
 use super::codec::LinkCounters;
+use crate::realtime::LatencyHistogram;
 
 /// Percentiles of a set of durations (µs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -15,23 +16,24 @@ pub struct Spread {
     pub p50: f64,
     /// 99th percentile.
     pub p99: f64,
+    /// 99.9th percentile.
+    pub p999: f64,
     /// Largest.
     pub max: f64,
 }
 
 impl Spread {
-    /// The spread of `x` (sorted in place); zeros when empty.
-    pub fn of(x: &mut [f64]) -> Self {
-        if x.is_empty() {
+    /// The spread of the histogram `h`; zeros when it is empty.
+    pub fn of(h: &LatencyHistogram) -> Self {
+        if h.count() == 0 {
             return Self::default();
         }
-        x.sort_by(f64::total_cmp);
-        let at = |p: f64| x[((p * (x.len() - 1) as f64).round() as usize).min(x.len() - 1)];
         Self {
-            mean: x.iter().sum::<f64>() / x.len() as f64,
-            p50: at(0.5),
-            p99: at(0.99),
-            max: x[x.len() - 1],
+            mean: h.mean_us(),
+            p50: h.percentile_us(0.5),
+            p99: h.percentile_us(0.99),
+            p999: h.percentile_us(0.999),
+            max: h.max_us(),
         }
     }
 }
@@ -39,7 +41,7 @@ impl Spread {
 /// One link's statistics over a session (JSON in the summary).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct LinkSummary {
-    /// The link (`arm`, `obsw`).
+    /// The link (`arm`, `obsw`, `reference_obsw`).
     pub link: String,
     /// The peer's address.
     pub peer: String,
@@ -58,65 +60,61 @@ pub struct LinkSummary {
     pub packets: LinkCounters,
 }
 
-/// Preallocated timing records of a session.
+/// The timing records of a session, in preallocated histograms.
 pub struct LinkTiming {
-    latency: Vec<f64>,
-    jitter: Vec<f64>,
+    latency: LatencyHistogram,
+    jitter: LatencyHistogram,
     last_arrival: Option<Instant>,
-    period_us: f64,
+    period_ns: f64,
 }
 
 impl LinkTiming {
-    /// Records for up to `cycles` cycles of period `dt` (s).
-    pub fn new(cycles: usize, dt: f64) -> Self {
+    /// Records for cycles of period `dt` (s).
+    pub fn new(dt: f64) -> Self {
         Self {
-            latency: Vec::with_capacity(cycles),
-            jitter: Vec::with_capacity(cycles),
+            latency: LatencyHistogram::new(),
+            jitter: LatencyHistogram::new(),
             last_arrival: None,
-            period_us: dt * 1e6,
+            period_ns: dt * 1e9,
         }
     }
 
     /// A packet arrived at `at`, the next of the cycle sequence (`gap` cycles after the last).
     pub fn arrival(&mut self, at: Instant, gap: u32) {
         if let Some(last) = self.last_arrival {
-            let us = at.duration_since(last).as_secs_f64() * 1e6;
-            let dev = us - self.period_us * f64::from(gap.max(1));
-            if self.jitter.len() < self.jitter.capacity() {
-                self.jitter.push(dev.abs());
-            }
+            let ns = at.duration_since(last).as_nanos() as f64;
+            let dev = ns - self.period_ns * f64::from(gap.max(1));
+            self.jitter.record_ns(dev.abs() as u64);
         }
         self.last_arrival = Some(at);
     }
 
-    /// An answer `us` microseconds after its request.
-    pub fn answered(&mut self, us: f64) {
-        if self.latency.len() < self.latency.capacity() {
-            self.latency.push(us);
-        }
+    /// An answer `elapsed` after its request.
+    pub fn answered(&mut self, elapsed: Duration) {
+        self.latency.record_ns(elapsed.as_nanos() as u64);
     }
 
     /// The summary, with the packet counts and the number of cycles.
     pub fn summary(
-        &mut self,
+        &self,
         link: &str,
         peer: String,
         cycles: u64,
         packets: LinkCounters,
     ) -> LinkSummary {
-        let answered = self.latency.len() as f64;
+        let answered = self.latency.count() as f64;
         LinkSummary {
             link: link.to_string(),
             peer,
-            rate_hz: 1e6 / self.period_us,
+            rate_hz: 1e9 / self.period_ns,
             cycles,
             answer_rate: if cycles == 0 {
                 0.0
             } else {
                 answered / cycles as f64
             },
-            latency_us: Spread::of(&mut self.latency),
-            jitter_us: Spread::of(&mut self.jitter),
+            latency_us: Spread::of(&self.latency),
+            jitter_us: Spread::of(&self.jitter),
             packets,
         }
     }

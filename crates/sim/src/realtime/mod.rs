@@ -17,6 +17,7 @@ pub mod faults;
 pub mod histogram;
 pub mod machine;
 pub mod memory;
+pub mod poll;
 pub mod sched;
 
 use serde::Serialize;

@@ -12,6 +12,7 @@
 //! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
+//! - [`link`]: the wire codecs of the network links to the facility and the OBSW;
 //! - [`analysis`]: the fixed-base M1 loop linearized at rest, its spectrum against the loop
 //!   delay;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;
@@ -30,6 +31,7 @@ pub mod contact;
 pub mod energy;
 pub mod error;
 pub mod integrator;
+pub mod link;
 pub mod log;
 pub mod metrics;
 pub mod obsw;

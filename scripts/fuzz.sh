@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing of orbhls with cargo fuzz (libFuzzer): the URDF loader, the scenario
-# parser and checks, every HLS modality's step, and the safety supervisor (fuzz/).
+# parser and checks, every HLS modality's step, the safety supervisor and the link codecs
+# (fuzz/).
 # Each target runs for SECONDS from its committed corpus (fuzz/corpus/<target>/); an input
 # that runs longer than 10 s counts as a hang. Any crash, hang or out-of-memory fails the
 # script; its reproducer is written to fuzz/artifacts/<target>/.
@@ -10,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds="${1:-60}"
-targets="${FUZZ_TARGETS:-urdf scenario hls_step supervisor}"
+targets="${FUZZ_TARGETS:-urdf scenario hls_step supervisor link}"
 
 # libFuzzer instrumentation needs `-Z` flags; the stable toolchain accepts them with this.
 export RUSTC_BOOTSTRAP=1

@@ -84,6 +84,13 @@ fn supervisor_corpus_replays_and_reaches_nominal_periods() {
     );
 }
 
+#[test]
+fn link_corpus_replays_and_decodes_packets() {
+    let (files, ok) = replay("link", targets::link);
+    assert!(files >= 10, "the link seeds ({files} inputs)");
+    assert!(ok >= 10, "only {ok} packets of the corpus decoded");
+}
+
 /// The bodies do fail: a property violation inside a body is a panic that `replay` reports.
 #[test]
 fn replay_reports_a_panicking_input() {

@@ -20,6 +20,11 @@ use orbhls::hls::{
     VehicleMeasurement, M1, M2, M3,
 };
 use orbhls::safety::{SafetyConfig, Supervisor};
+use orbhls::sim::link::codec::{
+    decode_control, encode_control, peek_header, ArmCommand, ArmState, CodecError, Header,
+    LinkCounters, ObswAnswer, ObswState, SeqTracker, VehicleCommand, VehicleSetpoint, VehicleState,
+    MAX_JOINTS, MAX_PACKET,
+};
 use orbhls::sim::run::{RunOptions, Runner};
 use orbhls::sim::scenario::{self, ScenarioConfig};
 use orbhls::spatial::{Mat3, Vec3};
@@ -555,4 +560,167 @@ fn supervise<H: Hls>(hls: H, facility: &Model, config: SafetyConfig, periods: &[
         }
     }
     nominal
+}
+
+// ---------------------------------------------------------------------------------------------
+// link
+
+/// A rotation that went through the vehicle link's quaternion twice: each matrix entry within
+/// this of the first decode.
+const LINK_QUAT_TOL: f64 = 1e-14;
+
+/// Target `link`: the bytes decoded as every message of the links (the binary decoders for the
+/// joint count in the header, if it is a valid one); each error is classified and counted.
+/// Every `Ok` message is finite, and re-encodes to bytes that decode to the same message.
+/// Returns the number of decoders that accepted the bytes.
+pub fn link(data: &[u8]) -> usize {
+    let n = peek_header(data).map_or(7, |h| usize::from(h.n).min(MAX_JOINTS));
+    let mut counters = LinkCounters::default();
+    let mut seq = SeqTracker::new();
+    // The sequence counter of a binary packet, the low 32 bits of a vehicle message's IPOC.
+    let mut count = |r: Result<u32, CodecError>| match r {
+        Ok(s) => {
+            counters.arrival(seq.classify(s));
+            1
+        }
+        Err(e) => {
+            counters.bad(&e);
+            0
+        }
+    };
+    let ipoc = |i: u64| i as u32;
+    let ok = count(link_arm_state(data, n).map(|h| h.seq))
+        + count(link_arm_command(data, n).map(|h| h.seq))
+        + count(link_obsw_state(data, n).map(|h| h.seq))
+        + count(link_obsw_answer(data, n).map(|h| h.seq))
+        + count(link_control(data).map(|h| h.seq))
+        + count(link_vehicle_state(data).map(ipoc))
+        + count(link_vehicle_command(data).map(ipoc));
+    assert_eq!(counters.received, 7, "every decode is counted once");
+    ok
+}
+
+/// Re-encodes with `encode` and decodes into a fresh message with `decode`: the same
+/// message and header.
+fn link_again<M: PartialEq + std::fmt::Debug>(
+    m: &M,
+    h: &Header,
+    fresh: M,
+    encode: impl Fn(&M, u32, u64, &mut [u8]) -> Result<usize, CodecError>,
+    decode: impl Fn(&mut M, &[u8]) -> Result<Header, CodecError>,
+) {
+    let mut buf = [0u8; MAX_PACKET];
+    let len = encode(m, h.seq, h.stamp_ns, &mut buf).expect("a decoded message re-encodes");
+    let mut again = fresh;
+    let h2 = decode(&mut again, &buf[..len]).expect("a re-encoded message decodes");
+    assert_eq!(
+        (h2.kind, h2.seq, h2.n, h2.stamp_ns),
+        (h.kind, h.seq, h.n, h.stamp_ns)
+    );
+    assert_eq!(&again, m, "the message changed in a round trip");
+}
+
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn link_arm_state(data: &[u8], n: usize) -> Result<Header, CodecError> {
+    let mut m = ArmState::new(n);
+    let h = m.decode(data)?;
+    assert!(all_finite(&m.q) && all_finite(&m.qd) && all_finite(&m.tau_measured));
+    assert!(m.wrench.is_finite(), "non-finite {m:?}");
+    link_again(&m, &h, ArmState::new(n), ArmState::encode, ArmState::decode);
+    Ok(h)
+}
+
+fn link_arm_command(data: &[u8], n: usize) -> Result<Header, CodecError> {
+    let mut m = ArmCommand::new(n);
+    let h = m.decode(data)?;
+    assert!(all_finite(&m.tau), "non-finite {m:?}");
+    link_again(
+        &m,
+        &h,
+        ArmCommand::new(n),
+        ArmCommand::encode,
+        ArmCommand::decode,
+    );
+    Ok(h)
+}
+
+fn link_obsw_state(data: &[u8], n: usize) -> Result<Header, CodecError> {
+    let mut m = ObswState::new(n);
+    let h = m.decode(data)?;
+    let s = &m.state;
+    let poses = all_finite(s.g_b.rot.as_slice()) && all_finite(s.g_b.trans.as_slice());
+    let twists = s.v_b.is_finite() && s.mu.is_finite() && s.momentum_map.is_finite();
+    let joints = all_finite(s.q.as_slice()) && all_finite(s.qd.as_slice());
+    assert!(m.t.is_finite() && poses && twists && joints && m.f_e.is_finite());
+    link_again(
+        &m,
+        &h,
+        ObswState::new(n),
+        ObswState::encode,
+        ObswState::decode,
+    );
+    Ok(h)
+}
+
+fn link_obsw_answer(data: &[u8], n: usize) -> Result<Header, CodecError> {
+    let mut m = ObswAnswer::new(n);
+    let h = m.decode(data)?;
+    assert!(
+        all_finite(&m.tau_hat) && m.f_b_hat.is_finite(),
+        "non-finite {m:?}"
+    );
+    link_again(
+        &m,
+        &h,
+        ObswAnswer::new(n),
+        ObswAnswer::encode,
+        ObswAnswer::decode,
+    );
+    Ok(h)
+}
+
+fn link_control(data: &[u8]) -> Result<Header, CodecError> {
+    let h = decode_control(data)?;
+    let mut buf = [0u8; MAX_PACKET];
+    let len = encode_control(h.kind, h.seq, h.n, h.stamp_ns, &mut buf).expect("re-encodes");
+    assert_eq!(decode_control(&buf[..len]), Ok(h));
+    Ok(h)
+}
+
+/// A pose decoded from the vehicle link: finite, and within [`LINK_QUAT_TOL`] of `b`.
+fn same_pose(a: &Se3, b: &Se3) -> bool {
+    let finite = all_finite(a.rot.as_slice()) && all_finite(a.trans.as_slice());
+    finite && a.trans == b.trans && (a.rot - b.rot).amax() <= LINK_QUAT_TOL
+}
+
+fn link_vehicle_state(data: &[u8]) -> Result<u64, CodecError> {
+    let m = VehicleState::decode(data)?;
+    let mut buf = [0u8; MAX_PACKET];
+    let len = m
+        .encode(&mut buf)
+        .expect("a decoded vehicle state re-encodes");
+    let again = VehicleState::decode(&buf[..len]).expect("and decodes");
+    assert_eq!((again.ipoc, again.stamp_ns), (m.ipoc, m.stamp_ns));
+    assert!(same_pose(&again.pose, &m.pose), "{again:?} != {m:?}");
+    Ok(m.ipoc)
+}
+
+fn link_vehicle_command(data: &[u8]) -> Result<u64, CodecError> {
+    let m = VehicleCommand::decode(data)?;
+    let mut buf = [0u8; MAX_PACKET];
+    let len = m
+        .encode(&mut buf)
+        .expect("a decoded vehicle command re-encodes");
+    let again = VehicleCommand::decode(&buf[..len]).expect("and decodes");
+    assert_eq!((again.ipoc, again.stamp_ns), (m.ipoc, m.stamp_ns));
+    let same = match (&again.setpoint, &m.setpoint) {
+        (VehicleSetpoint::Pose(a), VehicleSetpoint::Pose(b)) => same_pose(a, b),
+        (VehicleSetpoint::Wrench(a), VehicleSetpoint::Wrench(b)) => a.is_finite() && a == b,
+        _ => false,
+    };
+    assert!(same, "{again:?} != {m:?}");
+    Ok(m.ipoc)
 }

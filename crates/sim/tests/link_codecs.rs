@@ -368,6 +368,23 @@ fn the_vehicle_messages_read_as_specified() {
         "<Rob Ver=\"1\"><Stamp>123456789</Stamp><Pose X=\"5e-1\" Y=\"-1.25e0\" Z=\"2e0\" \
          Qw=\"1e0\" Qx=\"0e0\" Qy=\"0e0\" Qz=\"0e0\"/><IPOC>42</IPOC></Rob>"
     );
+    // The examples of docs/protocol.md.
+    let ident = Se3::from_translation(Vec3::new(0.5, -1.25, 2.0));
+    let pose = VehicleCommand {
+        ipoc: 42,
+        stamp_ns: 123_460_000,
+        setpoint: VehicleSetpoint::Pose(ident),
+    };
+    assert_eq!(
+        xml_command(&pose),
+        "<Sen Ver=\"1\"><Stamp>123460000</Stamp><Pose X=\"5e-1\" Y=\"-1.25e0\" Z=\"2e0\" \
+         Qw=\"1e0\" Qx=\"0e0\" Qy=\"0e0\" Qz=\"0e0\"/><IPOC>42</IPOC></Sen>"
+    );
+    assert_eq!(
+        xml_command(&vehicle_command(true)),
+        "<Sen Ver=\"1\"><Stamp>123460000</Stamp><Wrench Fx=\"1e0\" Fy=\"-2e0\" Fz=\"3.5e0\" \
+         Tx=\"1e-1\" Ty=\"2e-1\" Tz=\"-3e-1\"/><IPOC>42</IPOC></Sen>"
+    );
     let text = "  <Sen Ver=\"1\">\n <Stamp> 5 </Stamp>\n <Wrench Fx=\"1\" Fy=\"-2.5\" Fz=\"0\" \
                 Tx=\"1e-3\" Ty=\"0.0\" Tz=\"3\" />\n <IPOC>9</IPOC>\n</Sen>\n";
     let c = VehicleCommand::decode(text.as_bytes()).unwrap();
@@ -739,6 +756,10 @@ fn encoding_checks_its_inputs() {
             got: MAX_JOINTS + 1,
             expected: MAX_JOINTS
         })
+    );
+    assert_eq!(
+        encode_control(Kind::Bye, 0, 7, 0, &mut out[..10]),
+        Err(CodecError::BufferTooSmall { need: 24, have: 10 })
     );
     assert!(matches!(
         encode_control(Kind::ArmState, 0, 7, 0, &mut out),

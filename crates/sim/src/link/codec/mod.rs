@@ -109,6 +109,7 @@ impl Header {
     }
     /// Writes the [`HEADER_LEN`] header bytes at the start of `out`.
     pub fn write(&self, out: &mut [u8]) -> Result<(), CodecError> {
+        check_out(out, HEADER_LEN)?;
         let mut w = Writer::new(out, 0);
         w.bytes(&MAGIC)?;
         w.bytes(&VERSION.to_le_bytes())?;

@@ -8,8 +8,8 @@ use super::{
     FLAG_SAFE, FLAG_VELOCITY, HEADER_LEN,
 };
 
-/// Facility -> HLS, every cycle. Body: q[n], qd[n] (if FLAG_VELOCITY), tau_measured[n],
-/// wrench[6] (f64 LE each; wrench force first, tool frame).
+/// Facility -> HLS, every cycle. Body: `q[n]`, `qd[n]` (if [`FLAG_VELOCITY`]),
+/// `tau_measured[n]`, `wrench[6]` (f64 LE each; wrench force first, tool frame).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArmState {
     /// Joint positions, rad (or m).
@@ -104,7 +104,7 @@ impl ArmState {
     }
 }
 
-/// HLS -> facility, answering ArmState seq (echoes it). Body: tau[n].
+/// HLS -> facility, answering [`ArmState`] seq (echoes it). Body: `tau[n]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArmCommand {
     /// Joint torques, N m (or N).

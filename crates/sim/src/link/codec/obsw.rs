@@ -9,8 +9,8 @@ use super::{
     Reader, Writer, HEADER_LEN,
 };
 
-/// HLS -> OBSW each period. Body: t (f64, s), g_b (rotation 9 row-major then translation 3),
-/// V_b[6], mu[6], momentum_map[6], q[n], qd[n], f_e[6].
+/// HLS -> OBSW each period. Body: `t` (f64, s), `g_b` (rotation 9 row-major then translation
+/// 3), `V_b[6]`, `mu[6]`, `momentum_map[6]`, `q[n]`, `qd[n]`, `f_e[6]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObswState {
     /// Simulated time, s.
@@ -123,7 +123,7 @@ fn read_pose(r: &mut Reader<'_>) -> Result<Se3, CodecError> {
     Ok(Se3::new(rot, Vec3::new(x, y, z)))
 }
 
-/// OBSW -> HLS, echoing the state's seq. Body: f_b_hat[6], tau_hat[n].
+/// OBSW -> HLS, echoing the state's seq. Body: `f_b_hat[6]`, `tau_hat[n]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObswAnswer {
     /// The OBSW's spacecraft wrench `[f; n]` in `{B}`, N and N m.

@@ -686,7 +686,8 @@ fn link_control(data: &[u8]) -> Result<Header, CodecError> {
     let h = decode_control(data)?;
     let mut buf = [0u8; MAX_PACKET];
     let len = encode_control(h.kind, h.seq, h.n, h.stamp_ns, &mut buf).expect("re-encodes");
-    assert_eq!(decode_control(&buf[..len]), Ok(h));
+    // Control packets carry no flags: a receiver ignores them, a sender writes 0.
+    assert_eq!(decode_control(&buf[..len]), Ok(Header { flags: 0, ..h }));
     Ok(h)
 }
 

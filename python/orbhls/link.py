@@ -117,7 +117,9 @@ def _vector(name: str, value, size: int) -> np.ndarray:
     if a.shape != (size,):
         raise LinkError(f"`{name}` must have shape ({size},), got {a.shape}")
     if not np.all(np.isfinite(a)):
-        raise LinkError(f"`{name}` has a non-finite value at index {int(np.argmin(np.isfinite(a)))}")
+        raise LinkError(
+            f"`{name}` has a non-finite value at index {int(np.argmin(np.isfinite(a)))}"
+        )
     return a
 
 
@@ -160,7 +162,9 @@ class ObswServer:
         bind: tuple[str, int] = ("127.0.0.1", 0),
     ):
         if not callable(controller):
-            raise TypeError("`controller` must be callable: controller(state) -> (f_b_hat, tau_hat)")
+            raise TypeError(
+                "`controller` must be callable: controller(state) -> (f_b_hat, tau_hat)"
+            )
         if not isinstance(n, int) or not 1 <= n <= 32:
             raise ValueError(f"`n` must be a joint count in 1..32, got {n!r}")
         self.controller = controller

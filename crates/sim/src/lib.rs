@@ -14,6 +14,7 @@
 //! - [`energy`]: the orbital robot's kinetic energy and the work done on it;
 //! - [`obsw`]: example on-board software controllers;
 //! - [`reference`](mod@reference): the orbital robot alone, the truth every run is scored against;
+//! - [`link`]: the wire codecs of the network links to the facility and the OBSW;
 //! - [`analysis`]: the fixed-base M1 loop linearized at rest, its spectrum against the loop
 //!   delay;
 //! - [`scenario`]: TOML scenarios; [`run`]: the control loop; [`metrics`]: the summary;

@@ -84,6 +84,10 @@ pub struct FacilityServe {
     /// Cycles in a row without an answer that stop the facility.
     #[arg(long, default_value_t = 100)]
     watchdog: usize,
+    /// How long an answer is waited for after the reading is sent, as a fraction of the
+    /// period (then the last command is held for the period).
+    #[arg(long, default_value_t = 0.8)]
+    answer_window: f64,
     /// Seconds to wait for the HLS's hello.
     #[arg(long, default_value_t = 30.0)]
     wait_s: f64,
@@ -133,6 +137,10 @@ pub struct HlsConnect {
     /// How late a facility reading may be, as a fraction of the period.
     #[arg(long, default_value_t = 0.5)]
     slack: f64,
+    /// How long the OBSW's answer is waited for, as a fraction of the period (then its
+    /// last answer is held for the period).
+    #[arg(long, default_value_t = 0.5)]
+    obsw_timeout: f64,
     /// Seconds to wait for the facility's first reading.
     #[arg(long, default_value_t = 10.0)]
     connect_timeout_s: f64,
@@ -193,6 +201,7 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         faults,
         fault_seed: a.fault_seed,
         watchdog: a.watchdog,
+        answer_window: a.answer_window,
         wait: seconds(a.wait_s, "--wait-s")?,
         ..ServeOptions::default()
     };
@@ -208,7 +217,7 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         summary.link.answer_rate * 100.0,
         summary.link.latency_us.p50,
         summary.link.latency_us.p99,
-        summary.link.packets.missed
+        summary.link.missed_cycles
     );
     if let Some(p) = &a.summary {
         write_json(p, &summary)?;
@@ -238,7 +247,7 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
         let opts = ObswLinkOptions {
             obsw: addr,
             bind: local,
-            timeout: 0.5,
+            timeout: a.obsw_timeout,
             watchdog: a.watchdog,
         };
         Ok(Box::new(RemoteObsw::new(n, c.dt, opts)?))
@@ -266,7 +275,7 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
             l.latency_us.p50,
             l.latency_us.p99,
             l.jitter_us.p99,
-            l.packets.missed
+            l.missed_cycles
         );
     }
     if let Some(p) = &a.summary {

@@ -125,26 +125,30 @@ fn every_bad_packet_class_is_counted_and_the_cycles_kept_in_order() {
     assert!(sense_ok(&mut f, 1));
     assert_eq!(fake.command().0.seq, 1);
 
-    // Cycle 3 overtakes cycle 2: 2 is used in its period, 3 in its own.
+    // Cycle 3 overtakes cycle 2: 2 is given up when 3 comes (the HLS keeps up with the
+    // facility), 3 is used in its period, and 2 is counted out of order when it comes.
     fake.send_reading(3);
     fake.send_reading(2);
-    assert!(sense_ok(&mut f, 2));
-    assert_eq!(fake.command().0.seq, 2);
+    assert!(!sense_ok(&mut f, 2));
+    let (h, c) = fake.command();
+    assert_eq!((h.seq, c.safe), (2, true));
     assert!(sense_ok(&mut f, 3));
     assert_eq!(fake.command().0.seq, 3);
+    fake.send_reading(4);
+    assert!(sense_ok(&mut f, 4));
 
-    let s = f.summary().packets;
+    let summary = f.summary();
+    let s = summary.packets;
     assert_eq!(
         (s.short, s.oversized, s.wrong_version, s.malformed),
         (1, 1, 1, 2),
         "{s:?}"
     );
-    assert_eq!(
-        (s.duplicate, s.out_of_order, s.accepted),
-        (1, 1, 4),
-        "{s:?}"
-    );
-    assert_eq!(s.missed, 0);
+    assert_eq!((s.duplicate, s.out_of_order), (1, 1), "{s:?}");
+    // New readings 0, 1, 3, 4; the gap before 3.
+    assert_eq!((s.accepted, s.missed), (4, 1), "{s:?}");
+    assert_eq!(s.received, 11, "every datagram counted once: {s:?}");
+    assert_eq!(summary.missed_cycles, 1);
 }
 
 #[test]
@@ -161,8 +165,13 @@ fn a_missed_reading_gets_the_safe_command_and_a_late_one_is_counted() {
     fake.send_reading(1);
     fake.send_reading(2);
     assert!(sense_ok(&mut f, 2));
-    let s = f.summary().packets;
-    assert_eq!((s.missed, s.late, s.accepted), (1, 1, 2), "{s:?}");
+    let summary = f.summary();
+    let s = summary.packets;
+    assert_eq!(
+        (summary.missed_cycles, s.late, s.accepted),
+        (1, 1, 3),
+        "{s:?}"
+    );
 }
 
 #[test]
@@ -206,7 +215,7 @@ fn the_watchdog_stops_the_run_after_missed_readings_with_safe_commands() {
     assert_eq!(summary.faults.len(), 1);
     assert_eq!(summary.faults[0].quantity, "watchdog");
     let arm = &summary.links[0];
-    assert_eq!((arm.packets.accepted, arm.packets.missed), (10, 5));
+    assert_eq!((arm.packets.accepted, arm.missed_cycles), (10, 5));
     // The session ends with a goodbye.
     let mut buf = vec![0; 4096];
     let (len, _) = fake.sock.recv_from(&mut buf).unwrap();
@@ -243,7 +252,8 @@ fn lockstep(duration: f64, dropped: &[usize]) -> (orbhls_sim::metrics::Summary, 
     let steps = s.steps();
     let mut sim = Runner::simulated_facility(&s, s.config.seed).unwrap();
     let first = packet(sim.sense(0, 0.0).unwrap().reading, 0);
-    let (facility, mut fake) = connect_with(5.0, 5, steps, Some(first));
+    // A long slack: the scripted facility answers as fast as it simulates, not on a clock.
+    let (facility, mut fake) = connect_with(50.0, 5, steps, Some(first));
     let runner = std::thread::spawn(move || {
         let obsw = build::obsw(&s).unwrap();
         let reference_obsw = build::obsw(&s).unwrap();
@@ -295,7 +305,7 @@ fn dropped_readings_during_the_motion_get_safe_commands_and_the_run_goes_on() {
     let (linked, safe) = lockstep(1.5, &dropped);
     assert_eq!(safe, dropped);
     assert!(linked.faults.is_empty(), "{:?}", linked.faults);
-    assert_eq!(linked.links[0].packets.missed, 3);
+    assert_eq!(linked.links[0].missed_cycles, 3);
     let (a, b) = (linked.tracking_error.q_max, clean.tracking_error.q_max);
     println!("q_max {a:e} with the drops, {b:e} without");
     // Measured: 1.3 % more than without the drops.

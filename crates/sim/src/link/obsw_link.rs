@@ -44,6 +44,7 @@ pub struct RemoteObsw {
     timing: LinkTiming,
     in_row: usize,
     cycles: u64,
+    missed_cycles: u64,
 }
 
 impl RemoteObsw {
@@ -66,6 +67,7 @@ impl RemoteObsw {
             timing: LinkTiming::new(dt),
             in_row: 0,
             cycles: 0,
+            missed_cycles: 0,
         })
     }
 
@@ -79,23 +81,25 @@ impl RemoteObsw {
         let _ = self.sock.send_to(&self.out[..len], self.opts.obsw);
         let deadline = sent + Duration::from_secs_f64(self.opts.timeout * self.dt);
         while let Some(len) = recv_until(&self.sock, &mut self.buf, deadline) {
-            self.counters.received += 1;
             let Some(bytes) = self.buf.get(..len) else {
                 continue;
             };
             match self.answer.decode(bytes) {
                 Err(e) => self.counters.bad(&e),
                 Ok(h) if h.seq == self.seq => {
-                    self.tracker.classify(h.seq);
-                    self.counters.accepted += 1;
+                    let a = self.tracker.classify(h.seq);
+                    self.counters.arrival(a);
                     self.timing.arrival(Instant::now(), 1);
                     self.timing.answered(sent.elapsed());
                     return true;
                 }
-                Ok(h) => match self.tracker.classify(h.seq) {
-                    a @ (Arrival::Duplicate | Arrival::Stale) => self.counters.arrival(a),
-                    _ => self.counters.late += 1,
-                },
+                Ok(h) => {
+                    let a = self.tracker.classify(h.seq);
+                    self.counters.arrival(a);
+                    if !matches!(a, Arrival::Duplicate | Arrival::Stale) {
+                        self.counters.late += 1;
+                    }
+                }
             }
         }
         false
@@ -126,7 +130,7 @@ impl Obsw for RemoteObsw {
             out.tau_hat.copy_from_slice(&self.answer.tau_hat);
         } else {
             // No answer in time: the last command is held, then none.
-            self.counters.missed += 1;
+            self.missed_cycles += 1;
             self.in_row += 1;
             if self.in_row >= self.opts.watchdog {
                 out.f_b_hat = Force::zero();
@@ -146,6 +150,7 @@ impl Obsw for RemoteObsw {
             "obsw",
             self.opts.obsw.to_string(),
             self.cycles,
+            self.missed_cycles,
             self.counters,
         ))
     }
@@ -190,7 +195,6 @@ pub fn serve_obsw(
     let mut tracker = SeqTracker::new();
     let mut deadline = Instant::now() + wait;
     while let Some((len, from)) = recv_from_until(sock, &mut buf, deadline) {
-        counters.received += 1;
         let bytes = &buf[..len];
         let h = match msg.decode(bytes) {
             Ok(h) => h,
@@ -204,11 +208,10 @@ pub fn serve_obsw(
         };
         deadline = Instant::now() + idle;
         let arrival = tracker.classify(h.seq);
+        counters.arrival(arrival);
         if matches!(arrival, Arrival::Duplicate | Arrival::Stale) {
-            counters.arrival(arrival);
             continue;
         }
-        counters.accepted += 1;
         obsw.command(msg.t, &msg.state, &mut out)
             .map_err(|e| SimError::core(msg.t, e))?;
         answer.f_b_hat = out.f_b_hat;

@@ -71,6 +71,8 @@ pub struct RemoteFacility {
     answer_for: Option<(u32, Instant)>,
     ended: bool,
     connected: bool,
+    used: usize,
+    missed_cycles: u64,
 }
 
 impl RemoteFacility {
@@ -110,6 +112,8 @@ impl RemoteFacility {
             answer_for: None,
             ended: false,
             connected: false,
+            used: 0,
+            missed_cycles: 0,
         })
     }
 
@@ -120,11 +124,14 @@ impl RemoteFacility {
 
     /// The link's statistics so far.
     pub fn summary(&mut self) -> LinkSummary {
-        let cycles = self
-            .steps
-            .min(self.counters.accepted as usize + self.counters.missed as usize);
-        self.timing
-            .summary("arm", self.peer.to_string(), cycles as u64, self.counters)
+        let cycles = self.steps.min(self.used + self.missed_cycles as usize);
+        self.timing.summary(
+            "arm",
+            self.peer.to_string(),
+            cycles as u64,
+            self.missed_cycles,
+            self.counters,
+        )
     }
 
     /// Hello packets every 20 ms until a reading arrives; the first is kept for its period.
@@ -166,7 +173,6 @@ impl RemoteFacility {
     /// returns the cycle and timestamp of a reading now held for its period (`state` for
     /// `k`, `kept_state` for a later one).
     fn take(&mut self, len: usize, k: u32, at: Instant) -> Option<(u32, u64)> {
-        self.counters.received += 1;
         let bytes = self.buf.get(..len)?;
         let h = match self.rx.decode(bytes) {
             Ok(h) => h,
@@ -180,19 +186,9 @@ impl RemoteFacility {
             }
         };
         let arrival = self.seq.classify(h.seq);
-        let fresh = matches!(
-            arrival,
-            Arrival::First | Arrival::Next | Arrival::Gap { .. }
-        );
-        // The awaited reading behind a later one it was swapped with: out of order, in time.
-        let overtaken = arrival == Arrival::Stale
-            && h.seq == k
-            && self.kept.as_ref().is_some_and(|kept| kept.seq > k);
-        if !fresh {
-            self.counters.arrival(arrival);
-            if !overtaken {
-                return None;
-            }
+        self.counters.arrival(arrival);
+        if matches!(arrival, Arrival::Duplicate | Arrival::Stale) {
+            return None;
         }
         if h.seq < k {
             // A cycle already given up.
@@ -212,7 +208,9 @@ impl RemoteFacility {
         Some((h.seq, h.stamp_ns))
     }
 
-    /// Waits for the reading of cycle `k`; true when it is in `state`.
+    /// Waits for the reading of cycle `k`; true when it is in `state`. A reading of a later
+    /// cycle gives this one up at once (it is kept for its own period), so that the HLS
+    /// keeps up with the facility.
     fn wait_for(&mut self, k: u32) -> bool {
         if let Some(kept) = self.kept.take() {
             if kept.seq == k {
@@ -222,30 +220,30 @@ impl RemoteFacility {
             }
             if kept.seq > k {
                 self.kept = Some(kept);
-            } else {
-                self.counters.late += 1;
+                return false;
             }
+            self.counters.late += 1;
         }
         let deadline = self.deadline(k);
         while let Some(len) = recv_until(&self.sock, &mut self.buf, deadline) {
             let at = Instant::now();
-            if let Some((seq, stamp_ns)) = self.take(len, k, at) {
-                if seq == k {
+            match self.take(len, k, at) {
+                Some((seq, stamp_ns)) if seq == k => {
                     self.accept(k, at, stamp_ns);
                     return true;
                 }
-            }
-            if self.ended {
-                return false;
+                Some(_) => return false,
+                None if self.ended => return false,
+                None => {}
             }
         }
         false
     }
 
     /// The latest time the reading of cycle `k` is waited for: its expected arrival (the
-    /// last accepted reading's plus the cycles since) and the slack, and never less than half
-    /// a period from now, so that after a stall of the facility the HLS does not run through
-    /// its cycles ahead of it.
+    /// last accepted reading's plus the cycles since) and the slack, and never less than the
+    /// slack from now, so that after a stall of the facility the HLS does not run through its
+    /// cycles ahead of it.
     fn deadline(&self, k: u32) -> Instant {
         let slack = Duration::from_secs_f64(self.opts.slack * self.dt);
         let now = Instant::now();
@@ -253,7 +251,7 @@ impl RemoteFacility {
             Some((j, at)) => {
                 let cycles = f64::from(k.saturating_sub(j));
                 let expected = at + Duration::from_secs_f64(cycles * self.dt) + slack;
-                expected.max(now + Duration::from_secs_f64(0.5 * self.dt))
+                expected.max(now + slack)
             }
             None => now + self.opts.connect_timeout,
         }
@@ -265,7 +263,7 @@ impl RemoteFacility {
         self.timing.arrival(at, gap);
         self.last = Some((k, at));
         self.answer_for = Some((k, at));
-        self.counters.accepted += 1;
+        self.used += 1;
         let s = &self.state;
         self.reading.q.copy_from_slice(&s.q);
         if s.has_qd {
@@ -290,7 +288,7 @@ impl Facility for RemoteFacility {
             return Err(ended(k));
         }
         if !got {
-            self.counters.missed += 1;
+            self.missed_cycles += 1;
             self.answer_for = None;
         }
         let contact = (self.reading.f_e, measured_contact(&self.reading.f_e));

@@ -2,8 +2,8 @@
 //! time at the scenario's period, as a robot controller runs its FRI-like interface.
 //!
 //! It waits for the HLS's hello, then every cycle `k` (at `start + k dt`): samples its
-//! sensors, sends the reading (sequence `k`), waits for the answer echoing `k` until
-//! [`ServeOptions::answer_window`] of the period has passed, applies it (or holds the last
+//! sensors, sends the reading (sequence `k`), waits for the answer echoing `k` for
+//! [`ServeOptions::answer_window`] of a period after the send, applies it (or holds the last
 //! command: a missed answer) and integrates the plant over the period. After the last cycle,
 //! or when the HLS has not answered [`ServeOptions::watchdog`] cycles in a row, it says
 //! goodbye. Seeded network faults ([`NetFaults`]) act on the readings it sends (loss,
@@ -90,6 +90,7 @@ struct Session {
     counters: LinkCounters,
     timing: LinkTiming,
     impair: Impairer,
+    missed_cycles: u64,
 }
 
 /// Serves scenario `s` on the bound socket `sock` until the session ends.
@@ -117,6 +118,7 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
         counters: LinkCounters::default(),
         timing: LinkTiming::new(c.dt),
         impair: Impairer::new(opts.faults, opts.fault_seed),
+        missed_cycles: 0,
     };
     session.reading.has_qd = true;
     let (cycles, end) = session.run(&mut facility, s.steps(), c.dt, opts)?;
@@ -129,9 +131,13 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
         steps: s.steps(),
         end: end.to_string(),
         injected: session.impair.counts(),
-        link: session
-            .timing
-            .summary("arm", session.peer.to_string(), cycles_u, session.counters),
+        link: session.timing.summary(
+            "arm",
+            session.peer.to_string(),
+            cycles_u,
+            session.missed_cycles,
+            session.counters,
+        ),
         torque_saturated_steps: stats.torque_saturated,
         realtime: Default::default(),
     })
@@ -168,7 +174,8 @@ impl Session {
             let due = start + Duration::from_secs_f64(t);
             self.idle_until(due);
             let sent = self.send_reading(facility, k, t)?;
-            let window = due + Duration::from_secs_f64(opts.answer_window * dt);
+            // From the send: a late wake-up of this loop does not take the HLS's time.
+            let window = sent + Duration::from_secs_f64(opts.answer_window * dt);
             match self.wait_answer(k as u32, window) {
                 Answer::Command => {
                     in_row = 0;
@@ -177,7 +184,7 @@ impl Session {
                 }
                 Answer::Missed => {
                     // The last command is held.
-                    self.counters.missed += 1;
+                    self.missed_cycles += 1;
                     in_row += 1;
                 }
                 Answer::Goodbye => return Ok((k, "hls_goodbye")),
@@ -237,7 +244,6 @@ impl Session {
 
     /// One received packet while waiting for the answer to `k`.
     fn take(&mut self, len: usize, k: u32) -> Option<Answer> {
-        self.counters.received += 1;
         if self.impair.drop_incoming() {
             return None;
         }
@@ -245,12 +251,10 @@ impl Session {
         match self.cmd.decode(bytes) {
             Ok(h) => {
                 let a = self.tracker.classify(h.seq);
+                self.counters.arrival(a);
                 match a {
-                    Arrival::Duplicate | Arrival::Stale => self.counters.arrival(a),
-                    _ if h.seq == k => {
-                        self.counters.accepted += 1;
-                        return Some(Answer::Command);
-                    }
+                    Arrival::Duplicate | Arrival::Stale => {}
+                    _ if h.seq == k => return Some(Answer::Command),
                     _ => self.counters.late += 1,
                 }
             }

@@ -56,7 +56,10 @@ pub struct LinkSummary {
     pub latency_us: Spread,
     /// Jitter (µs): the deviation of the arrival intervals from the cycle period.
     pub jitter_us: Spread,
-    /// Packet counts.
+    /// Cycles without their packet in time: the HLS end answered them with the safe
+    /// command (a watchdog event), the facility end held its last command.
+    pub missed_cycles: u64,
+    /// Packet counts (their `missed` are the gaps of the sequence numbers).
     pub packets: LinkCounters,
 }
 
@@ -100,6 +103,7 @@ impl LinkTiming {
         link: &str,
         peer: String,
         cycles: u64,
+        missed_cycles: u64,
         packets: LinkCounters,
     ) -> LinkSummary {
         let answered = self.latency.count() as f64;
@@ -115,6 +119,7 @@ impl LinkTiming {
             },
             latency_us: Spread::of(&self.latency),
             jitter_us: Spread::of(&self.jitter),
+            missed_cycles,
             packets,
         }
     }

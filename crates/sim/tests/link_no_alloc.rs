@@ -71,7 +71,9 @@ fn the_control_loop_over_the_link_does_not_allocate() {
             state.qd.copy_from_slice(&r.qd);
             state.wrench = r.f_e;
             if k != 300 && k != 301 {
-                let len = state.encode(k as u32, (k * 1_000_000) as u64, &mut out).unwrap();
+                let len = state
+                    .encode(k as u32, (k * 1_000_000) as u64, &mut out)
+                    .unwrap();
                 fake.send_to(&out[..len], hls).unwrap();
             }
             loop {

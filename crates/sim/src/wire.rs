@@ -203,7 +203,6 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         watchdog: a.watchdog,
         answer_window: a.answer_window,
         wait: seconds(a.wait_s, "--wait-s")?,
-        ..ServeOptions::default()
     };
     let sock = bind(a.bind, "arm")?;
     let rt = apply_realtime(&a.realtime);

@@ -287,11 +287,15 @@ def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
     assert injected["reordered"] > 0 and p["out_of_order"] > 0, (injected, p)
     assert arm["missed_cycles"] > 0
     # The log holds every period run (up to a stop).
-    counts = {}
+    counts, missed = {}, 0
     with open(log, "rb") as f:
-        for _, channel, _ in make_reader(f).iter_messages():
+        for _, channel, message in make_reader(f).iter_messages():
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            if channel.topic == "/link/arm":
+                missed += json.loads(message.data)["missed"]
     assert counts["/measurement"] == hls["steps"] and counts["/facility_command"] == hls["steps"]
+    # Every period's link timing too, its missed periods those of the summary.
+    assert counts["/link/arm"] == hls["steps"] and missed == arm["missed_cycles"]
 
 
 KP = np.array([20.0, 20.0, 8.0, 8.0, 2.0, 1.0, 0.02])

@@ -62,6 +62,10 @@ pub trait Facility {
     fn watchdog(&self) -> usize {
         usize::MAX
     }
+    /// The last period of the facility's link, if it is remote (for the log).
+    fn link_period(&self) -> Option<crate::link::LinkPeriod> {
+        None
+    }
     /// The statistics of the facility's link, if it is remote.
     fn link_summary(&mut self) -> Option<crate::link::LinkSummary> {
         None

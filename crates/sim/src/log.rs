@@ -16,6 +16,10 @@
 //! `orbhls.Passivity`: the observed energy, the kinetic energy, the port work and the
 //! controller's damping and dissipation of every period).
 //!
+//! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
+//! `orbhls.LinkPeriod`: the cycle, whether it was missed, the reading's arrival interval and
+//! the time to its answer, µs), one message per period.
+//!
 //! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
 //! `orbhls.SafetyFault`: `t`, `quantity`, `index`, `value`, `limit`, `message`) with one
 //! message per fault, stamped with the period in which it was detected.
@@ -57,6 +61,9 @@ pub const PASSIVITY_TOPIC: &str = "/hls/passivity";
 /// The channel of the safety supervisor's faults (created at the first fault).
 pub const FAULT_TOPIC: &str = "/safety/fault";
 
+/// The topic of the arm link's timing, per period (a run over the link).
+pub const LINK_TOPIC: &str = "/link/arm";
+
 /// An open MCAP log.
 pub struct McapLog {
     writer: Writer<BufWriter<File>>,
@@ -67,6 +74,7 @@ pub struct McapLog {
     tf: TransformTree,
     fault_channel: Option<u16>,
     passivity_channel: Option<u16>,
+    link_channel: Option<u16>,
 }
 
 fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
@@ -115,6 +123,7 @@ impl McapLog {
             tf,
             fault_channel: None,
             passivity_channel: None,
+            link_channel: None,
         })
     }
 
@@ -150,6 +159,10 @@ impl McapLog {
             let c = self.passivity_channel()?;
             self.write_on(c, t_ns, &messages::passivity(r.t, p))?;
         }
+        if let Some(l) = &r.link {
+            let c = self.added_channel(LINK_TOPIC)?;
+            self.write_on(c, t_ns, &messages::link(r.t, l))?;
+        }
         self.tf.update(r)?;
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, &self.tf.message(t_ns))
@@ -173,7 +186,24 @@ impl McapLog {
         if let Some(c) = self.passivity_channel {
             return Ok(c);
         }
-        let (name, schema) = schemas::for_topic(PASSIVITY_TOPIC);
+        let c = self.add_channel(PASSIVITY_TOPIC)?;
+        self.passivity_channel = Some(c);
+        Ok(c)
+    }
+
+    /// The link channel, added at its first message.
+    fn added_channel(&mut self, topic: &'static str) -> Result<u16> {
+        if let Some(c) = self.link_channel {
+            return Ok(c);
+        }
+        let c = self.add_channel(topic)?;
+        self.link_channel = Some(c);
+        Ok(c)
+    }
+
+    /// Adds the schema and the channel of `topic`.
+    fn add_channel(&mut self, topic: &'static str) -> Result<u16> {
+        let (name, schema) = schemas::for_topic(topic);
         let data = serde_json::to_vec(&schema).map_err(|e| output_error(&self.path, e))?;
         let sid = self
             .writer
@@ -181,9 +211,8 @@ impl McapLog {
             .map_err(|e| output_error(&self.path, e))?;
         let c = self
             .writer
-            .add_channel(sid, PASSIVITY_TOPIC, "json", &BTreeMap::new())
+            .add_channel(sid, topic, "json", &BTreeMap::new())
             .map_err(|e| output_error(&self.path, e))?;
-        self.passivity_channel = Some(c);
         Ok(c)
     }
 

@@ -414,6 +414,7 @@ impl Runner {
             facility_momentum,
             passivity: self.hls.passivity().copied(),
             energy: (self.hls_balance, self.ref_balance),
+            link: self.facility.link_period(),
         };
         if let Some(p) = &record.passivity {
             self.passivity.update(p);

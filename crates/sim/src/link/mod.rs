@@ -25,4 +25,4 @@ pub use obsw_link::{serve_obsw, ObswLinkOptions, ObswServeSummary, RemoteObsw};
 pub use remote::{ArmLinkOptions, RemoteFacility};
 pub use serve::{serve, FacilitySummary, ServeOptions};
 pub use socket::{nonblocking, recv_from_until, recv_until, sleep_until, RECV_BUFFER};
-pub use timing::{LinkSummary, LinkTiming, Spread};
+pub use timing::{LinkPeriod, LinkSummary, LinkTiming, Spread};

@@ -18,7 +18,7 @@ use super::codec::{
     encode_control, peek_header, ArmCommand, ArmState, Arrival, Kind, LinkCounters, SeqTracker,
 };
 use super::socket::{nonblocking, recv_until, RECV_BUFFER};
-use super::timing::{LinkSummary, LinkTiming};
+use super::timing::{LinkPeriod, LinkSummary, LinkTiming};
 use crate::contact::ContactStatus;
 use crate::error::{Result, SimError};
 use crate::facility::{Facility, Sensed, Truth};
@@ -73,6 +73,7 @@ pub struct RemoteFacility {
     connected: bool,
     used: usize,
     missed_cycles: u64,
+    period: LinkPeriod,
 }
 
 impl RemoteFacility {
@@ -114,6 +115,7 @@ impl RemoteFacility {
             connected: false,
             used: 0,
             missed_cycles: 0,
+            period: LinkPeriod::default(),
         })
     }
 
@@ -260,6 +262,15 @@ impl RemoteFacility {
     /// Reading `k`, received at `at` with timestamp `stamp_ns`, becomes the period's.
     fn accept(&mut self, k: u32, at: Instant, stamp_ns: u64) {
         let gap = self.last.map_or(1, |(j, _)| k.saturating_sub(j));
+        let interval = self
+            .last
+            .map_or(0.0, |(_, t)| at.duration_since(t).as_secs_f64());
+        self.period = LinkPeriod {
+            seq: k,
+            missed: false,
+            interval_us: interval * 1e6,
+            answer_us: 0.0,
+        };
         self.timing.arrival(at, gap);
         self.last = Some((k, at));
         self.answer_for = Some((k, at));
@@ -288,6 +299,11 @@ impl Facility for RemoteFacility {
             return Err(ended(k));
         }
         if !got {
+            self.period = LinkPeriod {
+                seq: k32,
+                missed: true,
+                ..LinkPeriod::default()
+            };
             self.missed_cycles += 1;
             self.answer_for = None;
         }
@@ -313,7 +329,9 @@ impl Facility for RemoteFacility {
         let _ = self.sock.send_to(&self.out[..len], self.peer);
         self.counters.answered += 1;
         if let Some((_, at)) = self.answer_for.take() {
-            self.timing.answered(at.elapsed());
+            let elapsed = at.elapsed();
+            self.timing.answered(elapsed);
+            self.period.answer_us = elapsed.as_secs_f64() * 1e6;
         }
         Ok(())
     }
@@ -346,6 +364,10 @@ impl Facility for RemoteFacility {
             }
         }
         Ok(())
+    }
+
+    fn link_period(&self) -> Option<LinkPeriod> {
+        Some(self.period)
     }
 
     fn link_summary(&mut self) -> Option<LinkSummary> {

@@ -38,6 +38,19 @@ impl Spread {
     }
 }
 
+/// One period of the arm link as the HLS end saw it (the log's `/link/arm`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct LinkPeriod {
+    /// The cycle.
+    pub seq: u32,
+    /// No reading came in time: the period was answered with the safe command.
+    pub missed: bool,
+    /// The reading's arrival after the previous one's (µs; 0 when missed).
+    pub interval_us: f64,
+    /// From the reading's arrival to the answer (µs; 0 when missed).
+    pub answer_us: f64,
+}
+
 /// One link's statistics over a session (JSON in the summary).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct LinkSummary {

@@ -42,6 +42,8 @@ pub struct StepRecord<'a> {
     /// The energy balances of the HLS run (the facility's true contact power, the HLS's
     /// orbital state) and of the reference run.
     pub energy: (EnergyBalance, EnergyBalance),
+    /// The period of the arm link, when the facility is remote.
+    pub link: Option<crate::link::LinkPeriod>,
 }
 
 /// A quaternion `(x, y, z, w)`.
@@ -310,5 +312,25 @@ pub(crate) fn passivity(t: f64, p: &PassivityState) -> PassivityMsg {
         port_observed: p.port_observed,
         port_damping: p.port_damping,
         port_dissipated: p.port_dissipated,
+    }
+}
+
+/// `/link/arm`.
+#[derive(Serialize)]
+pub struct LinkMsg {
+    t: f64,
+    seq: u32,
+    missed: bool,
+    interval_us: f64,
+    answer_us: f64,
+}
+
+pub(crate) fn link(t: f64, l: &crate::link::LinkPeriod) -> LinkMsg {
+    LinkMsg {
+        t,
+        seq: l.seq,
+        missed: l.missed,
+        interval_us: l.interval_us,
+        answer_us: l.answer_us,
     }
 }

@@ -157,6 +157,19 @@ pub fn for_topic(topic: &str) -> (&'static str, Value) {
                 }),
             ),
         ),
+        "/link/arm" => (
+            "orbhls.LinkPeriod",
+            object(
+                "orbhls.LinkPeriod",
+                json!({
+                    "t": num(),
+                    "seq": json!({"type": "integer", "description": "the facility's cycle"}),
+                    "missed": json!({"type": "boolean", "description": "no reading came in time: the period was answered with the safe command"}),
+                    "interval_us": json!({"type": "number", "description": "the reading's arrival after the previous one's (µs; 0 when missed)"}),
+                    "answer_us": json!({"type": "number", "description": "from the reading's arrival to the answer (µs; 0 when missed)"})
+                }),
+            ),
+        ),
         "/obsw_command" => (
             "orbhls.ObswCommand",
             object(

@@ -224,38 +224,36 @@ needs_cli = pytest.mark.skipif(
 )
 
 
-@needs_cli
-def test_two_processes_follow_the_in_process_run(tmp_path):
-    path = short_scenario(tmp_path, 5.0)
-    hls, facility, code = session(tmp_path, path)
+def assert_agrees_unless_disturbed(tmp_path, path, hls, facility, code):
+    """Equal to the in-process run when no cycle was disturbed (see above)."""
     n = disturbed(hls, facility)
+    obsw = links_of(hls).get("obsw")
+    if obsw and obsw["missed_cycles"]:
+        n["obsw.missed_cycles"] = obsw["missed_cycles"]
     if n:
         print(f"disturbed on this machine, not compared: {n}")
         return
     assert code == 0
     assert_agrees(hls, in_process(tmp_path, path))
+
+
+@needs_cli
+def test_two_processes_follow_the_in_process_run(tmp_path):
+    path = short_scenario(tmp_path, 5.0)
+    hls, facility, code = session(tmp_path, path)
+    assert_agrees_unless_disturbed(tmp_path, path, hls, facility, code)
 
 
 @needs_cli
 def test_three_processes_with_the_obsw_apart(tmp_path):
     path = short_scenario(tmp_path, 5.0)
     with Served("obsw", "serve", path, "--bind", "127.0.0.1:0") as obsw:
-        hls, facility, code = session(
-            tmp_path,
-            path,
-            hls_args=("--obsw", obsw.address, *PATIENT_HLS),
-        )
+        hls_args = ("--obsw", obsw.address, *PATIENT_HLS)
+        hls, facility, code = session(tmp_path, path, hls_args=hls_args)
     remote, arm = links_of(hls)["obsw"], links_of(hls)["arm"]
     # The OBSW is asked in every period with a reading.
     assert remote["cycles"] == hls["steps"] - arm["missed_cycles"]
-    n = disturbed(hls, facility)
-    if remote["missed_cycles"]:
-        n["obsw.missed_cycles"] = remote["missed_cycles"]
-    if n:
-        print(f"disturbed on this machine, not compared: {n}")
-        return
-    assert code == 0
-    assert_agrees(hls, in_process(tmp_path, path))
+    assert_agrees_unless_disturbed(tmp_path, path, hls, facility, code)
 
 
 @needs_cli

@@ -197,7 +197,8 @@ class ObswServer:
         while max_states is None or stats.answered < max_states:
             try:
                 buf, peer = self.sock.recvfrom(2 * MAX_PACKET)
-            except TimeoutError:
+            except (TimeoutError, OSError):
+                # Nothing for `idle` seconds, or the socket closed.
                 break
             self.sock.settimeout(idle)
             try:

@@ -331,7 +331,17 @@ def test_a_python_controller_is_the_obsw_of_a_two_process_session(tmp_path):
         for t in threads:
             t.start()
         facility = subprocess.Popen(
-            [CLI, "facility", "serve", path, "--bind", "127.0.0.1:0", "--wait-s", "20"],
+            [
+                CLI,
+                "facility",
+                "serve",
+                path,
+                "--bind",
+                "127.0.0.1:0",
+                "--wait-s",
+                "20",
+                *PATIENT_FACILITY,
+            ],
             stdout=subprocess.PIPE,
             text=True,
         )
@@ -353,8 +363,7 @@ def test_a_python_controller_is_the_obsw_of_a_two_process_session(tmp_path):
                     reference_obsw.address,
                     "--summary",
                     summary,
-                    "--slack",
-                    "3",
+                    *PATIENT_HLS,
                 ],
                 capture_output=True,
                 text=True,

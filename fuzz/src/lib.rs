@@ -719,6 +719,9 @@ fn link_vehicle_command(data: &[u8]) -> Result<u64, CodecError> {
     assert_eq!((again.ipoc, again.stamp_ns), (m.ipoc, m.stamp_ns));
     let same = match (&again.setpoint, &m.setpoint) {
         (VehicleSetpoint::Pose(a), VehicleSetpoint::Pose(b)) => same_pose(a, b),
+        (VehicleSetpoint::PoseTwist(a, va), VehicleSetpoint::PoseTwist(b, vb)) => {
+            same_pose(a, b) && va.is_finite() && va == vb
+        }
         (VehicleSetpoint::Wrench(a), VehicleSetpoint::Wrench(b)) => a.is_finite() && a == b,
         _ => false,
     };

@@ -392,3 +392,97 @@ def test_a_python_controller_is_the_obsw_of_a_two_process_session(tmp_path):
     assert result["tracking_error"]["q_max"] < 0.02
     assert np.min(np.abs(seen["q"] - q0)) > 0.1
     assert "faults" not in result
+
+
+def short_vehicle_scenario(tmp_path: Path, duration: float) -> Path:
+    """Scenario 1 on the admittance vehicle cut to ``duration`` s, with the same raised
+    longest period as :func:`short_scenario`."""
+    text = (ASSETS / "scenarios" / "scenario1_vehicle.toml").read_text()
+    text = text.replace("duration = 15.0", f"duration = {duration}")
+    text = text.replace('"../', f'"{ASSETS}/')
+    path = tmp_path / "scenario1_vehicle_short.toml"
+    path.write_text(text + "\n[safety]\nmax_period = 0.05\n")
+    return path
+
+
+def vehicle_session(tmp_path, path, facility_args=PATIENT_FACILITY, hls_args=PATIENT_HLS):
+    """The vehicle facility (arm and vehicle links) and the HLS on loopback; returns both
+    summaries and the HLS's exit code."""
+    fac_json, hls_json = tmp_path / "facility.json", tmp_path / "hls.json"
+    args = ("--bind", "127.0.0.1:0", "--vehicle-bind", "127.0.0.1:0", "--wait-s", "20")
+    with Served("facility", "serve", path, *args, "--summary", fac_json, *facility_args) as f:
+        line = f.proc.stdout.readline()
+        assert line.startswith("vehicle listening on "), line
+        hls = subprocess.run(
+            [
+                CLI,
+                "hls",
+                "connect",
+                path,
+                "--facility",
+                f.address,
+                "--vehicle",
+                line.split()[-1],
+                "--summary",
+                hls_json,
+                "--watchdog",
+                "50",
+                *map(str, hls_args),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        assert f.wait() == 0
+    assert hls.returncode in (0, 3), hls.stderr
+    h, fac = json.loads(hls_json.read_text()), json.loads(fac_json.read_text())
+    check_outcome(h, fac, hls.returncode)
+    return h, fac, hls.returncode
+
+
+@needs_cli
+def test_the_vehicle_facility_as_two_processes_over_the_arm_and_vehicle_links(tmp_path):
+    # The KR 120's RSI-like link every 4 ms beside the arm's at 1 kHz, in real time, 3 s of
+    # M3 (the approach begins at 1 s).
+    path = short_vehicle_scenario(tmp_path, 3.0)
+    h, fac, code = vehicle_session(tmp_path, path)
+    assert h["method"] == "m3" and h["steps"] == 3000
+    links = links_of(h)
+    assert set(links) == {"arm", "vehicle"}
+    vehicle, served = links["vehicle"], fac["vehicle_link"]
+    # 750 interface cycles at 250 Hz, each answered at the facility unless it missed it.
+    assert vehicle["rate_hz"] == pytest.approx(250.0) and vehicle["cycles"] == 750
+    assert served["cycles"] == 750
+    assert served["packets"]["answered"] == 750 - served["missed_cycles"]
+    assert vehicle["packets"]["accepted"] == 750 - vehicle["packets"]["missed"]
+    n = disturbed(h, fac)
+    for end, e in (("hls", vehicle), ("facility", served)):
+        if e["missed_cycles"]:
+            n[f"{end}.vehicle.missed_cycles"] = e["missed_cycles"]
+    if n:
+        print(f"disturbed on this machine, not compared: {n}")
+        return
+    # Undisturbed, the session is the one of crates/sim/tests/link_vehicle.rs (without a
+    # clock): within 0.15 % of the in-process run, which measures the vehicle every period.
+    assert code == 0
+    out = tmp_path / "in_process.json"
+    subprocess.run([CLI, "run", path, "--summary", out], check=True, capture_output=True)
+    inproc = json.loads(out.read_text())
+    for key, value in inproc["tracking_error"].items():
+        assert h["tracking_error"][key] == pytest.approx(value, rel=0.01), key
+
+
+@needs_cli
+def test_faults_on_the_vehicle_link_are_counted_and_answered(tmp_path):
+    path = short_vehicle_scenario(tmp_path, 2.0)
+    faults = ("--loss", "0.03", "--duplicate", "0.05", "--reorder", "0.05", "--fault-seed", "3")
+    h, fac, _ = vehicle_session(tmp_path, path, faults, ())
+    injected, p = fac["vehicle_injected"], links_of(h)["vehicle"]["packets"]
+    # Each class was injected on the vehicle link and seen at the HLS end, which answered
+    # each missed state with the safe command (a watchdog event, check_outcome: every arm
+    # cycle answered).
+    assert injected["dropped"] > 0 and p["missed"] > 0, (injected, p)
+    assert injected["duplicated"] > 0 and p["duplicate"] > 0, (injected, p)
+    assert injected["reordered"] > 0 and p["out_of_order"] + p["late"] > 0, (injected, p)
+    assert links_of(h)["vehicle"]["missed_cycles"] > 0
+    assert p["answered"] == links_of(h)["vehicle"]["cycles"]

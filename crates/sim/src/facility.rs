@@ -70,6 +70,10 @@ pub trait Facility {
     fn link_summary(&mut self) -> Option<crate::link::LinkSummary> {
         None
     }
+    /// The statistics of the facility's vehicle link, if it is remote and has one.
+    fn vehicle_link_summary(&mut self) -> Option<crate::link::LinkSummary> {
+        None
+    }
     /// Ends the session (a remote facility is told the run is over).
     fn finish(&mut self) -> Result<()> {
         Ok(())

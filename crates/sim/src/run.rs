@@ -493,6 +493,7 @@ impl Runner {
         );
         summary.faults = std::mem::take(&mut self.faults);
         summary.links.extend(self.facility.link_summary());
+        summary.links.extend(self.facility.vehicle_link_summary());
         summary.links.extend(self.obsw.link_summary());
         summary
             .links

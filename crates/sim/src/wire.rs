@@ -9,7 +9,7 @@ use clap::{Args, Subcommand};
 use orbhls_core::hls::Method;
 use orbhls_sim::link::{
     serve, serve_obsw, ArmLinkOptions, NetFaults, ObswLinkOptions, RemoteFacility, RemoteObsw,
-    ServeOptions,
+    ServeOptions, VehicleLink, VehicleLinkOptions,
 };
 use orbhls_sim::obsw::Obsw;
 use orbhls_sim::realtime::{self, RealtimeConfig, RealtimeReport};
@@ -50,8 +50,9 @@ fn apply_realtime(a: &RealtimeArgs) -> RealtimeReport {
 /// `orbhls facility ...`
 #[derive(Subcommand, Debug)]
 pub enum FacilityCmd {
-    /// Serve the scenario's simulated facility on the arm link, in real time, as the clock
-    /// master; prints `listening on ADDR` once bound.
+    /// Serve the scenario's simulated facility on the arm link (and a vehicle facility's
+    /// vehicle link), in real time, as the clock master; prints `listening on ADDR` once
+    /// bound (and `vehicle listening on ADDR`).
     Serve(FacilityServe),
 }
 
@@ -63,6 +64,9 @@ pub struct FacilityServe {
     /// The address to bind (port 0: a free one).
     #[arg(long)]
     bind: SocketAddr,
+    /// The vehicle link's address to bind (a vehicle facility; port 0: a free one).
+    #[arg(long)]
+    vehicle_bind: Option<SocketAddr>,
     /// Probability that a reading (sent) or a command (received) is lost.
     #[arg(long, default_value_t = 0.0)]
     loss: f64,
@@ -114,6 +118,9 @@ pub struct HlsConnect {
     /// The facility's address.
     #[arg(long)]
     facility: SocketAddr,
+    /// The facility's vehicle link address (a vehicle facility).
+    #[arg(long)]
+    vehicle: Option<SocketAddr>,
     /// The OBSW's address (default: the scenario's OBSW in this process).
     #[arg(long)]
     obsw: Option<SocketAddr>,
@@ -174,7 +181,11 @@ fn bind(addr: SocketAddr, link: &'static str) -> Result<UdpSocket, SimError> {
     let local = sock
         .local_addr()
         .map_err(|e| SimError::link(link, e.to_string()))?;
-    println!("listening on {local}");
+    if link == "vehicle" {
+        println!("vehicle listening on {local}");
+    } else {
+        println!("listening on {local}");
+    }
     let _ = std::io::stdout().flush();
     Ok(sock)
 }
@@ -205,8 +216,9 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         wait: seconds(a.wait_s, "--wait-s")?,
     };
     let sock = bind(a.bind, "arm")?;
+    let vehicle = a.vehicle_bind.map(|v| bind(v, "vehicle")).transpose()?;
     let rt = apply_realtime(&a.realtime);
-    let mut summary = serve(&s, sock, &opts)?;
+    let mut summary = serve(&s, sock, vehicle, &opts)?;
     summary.realtime = rt;
     println!(
         "facility: {} cycles of {} ({}), answers {:.1} %, round trip p50 {:.0} us, p99 {:.0} us, missed {}",
@@ -218,6 +230,15 @@ pub fn facility_serve(a: &FacilityServe) -> Result<bool, SimError> {
         summary.link.latency_us.p99,
         summary.link.missed_cycles
     );
+    if let Some(v) = &summary.vehicle_link {
+        println!(
+            "vehicle: {} cycles, answers {:.1} %, round trip p50 {:.0} us, missed {}",
+            v.cycles,
+            v.answer_rate * 100.0,
+            v.latency_us.p50,
+            v.missed_cycles
+        );
+    }
     if let Some(p) = &a.summary {
         write_json(p, &summary)?;
     }
@@ -260,7 +281,10 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
         mcap: a.out.clone(),
         deterministic: false,
     };
-    let facility = RemoteFacility::new(n, c.dt, s.steps(), arm)?;
+    let mut facility = RemoteFacility::new(n, c.dt, s.steps(), arm)?;
+    if let Some(v) = VehicleLinkOptions::for_scenario(&s, a.vehicle, local)? {
+        facility = facility.with_vehicle(VehicleLink::new(c.dt, v)?);
+    }
     let runner = Runner::with_facility(&s, &opts, obsw, reference_obsw, Box::new(facility))?;
     let rt = apply_realtime(&a.realtime);
     let mut summary = runner.run(|_| {})?;

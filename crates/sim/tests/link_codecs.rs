@@ -218,12 +218,15 @@ proptest! {
 
     #[test]
     fn vehicle_command_round_trips(ipoc in any::<u64>(), stamp in any::<u64>(),
-                                   q in quaternion(), wrench in any::<bool>(), p in pool()) {
+                                   q in quaternion(), kind in 0..3u8, p in pool()) {
         let mut t = Take::new(&p);
-        let setpoint = if wrench {
-            VehicleSetpoint::Wrench(t.force())
-        } else {
-            VehicleSetpoint::Pose(Se3::new(rotation(q), t.vec3()))
+        let setpoint = match kind {
+            0 => VehicleSetpoint::Wrench(t.force()),
+            1 => VehicleSetpoint::Pose(Se3::new(rotation(q), t.vec3())),
+            _ => {
+                let g = Se3::new(rotation(q), t.vec3());
+                VehicleSetpoint::PoseTwist(g, t.motion())
+            }
         };
         let c = VehicleCommand { ipoc, stamp_ns: stamp, setpoint };
         let mut buf = [0u8; MAX_PACKET];
@@ -235,6 +238,11 @@ proptest! {
             (VehicleSetpoint::Pose(a), VehicleSetpoint::Pose(b)) => {
                 prop_assert_eq!(a.trans, b.trans);
                 prop_assert!(max_diff(&a.rot, &b.rot) <= QUAT_TOL);
+            }
+            (VehicleSetpoint::PoseTwist(a, va), VehicleSetpoint::PoseTwist(b, vb)) => {
+                prop_assert_eq!(a.trans, b.trans);
+                prop_assert!(max_diff(&a.rot, &b.rot) <= QUAT_TOL);
+                prop_assert_eq!(va, vb);
             }
             (a, b) => prop_assert!(false, "set-point {:?} decoded as {:?}", b, a),
         }
@@ -385,6 +393,32 @@ fn the_vehicle_messages_read_as_specified() {
         "<Sen Ver=\"1\"><Stamp>123460000</Stamp><Wrench Fx=\"1e0\" Fy=\"-2e0\" Fz=\"3.5e0\" \
          Tx=\"1e-1\" Ty=\"2e-1\" Tz=\"-3e-1\"/><IPOC>42</IPOC></Sen>"
     );
+    let twist = Motion::new(Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.5));
+    let moving = VehicleCommand {
+        setpoint: VehicleSetpoint::PoseTwist(ident, twist),
+        ..pose
+    };
+    let moving_xml = xml_command(&moving);
+    assert_eq!(
+        moving_xml,
+        "<Sen Ver=\"1\"><Stamp>123460000</Stamp><Pose X=\"5e-1\" Y=\"-1.25e0\" Z=\"2e0\" \
+         Qw=\"1e0\" Qx=\"0e0\" Qy=\"0e0\" Qz=\"0e0\"/><Twist Vx=\"1e-1\" Vy=\"0e0\" \
+         Vz=\"0e0\" Wx=\"0e0\" Wy=\"0e0\" Wz=\"5e-1\"/><IPOC>42</IPOC></Sen>"
+    );
+    assert_eq!(
+        VehicleCommand::decode(moving_xml.as_bytes()).unwrap(),
+        moving
+    );
+    // A twist goes with a pose, never with a wrench.
+    let wrench_xml = xml_command(&vehicle_command(true));
+    let with_twist = wrench_xml.replace(
+        "<IPOC>",
+        "<Twist Vx=\"0\" Vy=\"0\" Vz=\"0\" Wx=\"0\" Wy=\"0\" Wz=\"0\"/><IPOC>",
+    );
+    assert!(matches!(
+        VehicleCommand::decode(with_twist.as_bytes()),
+        Err(CodecError::Xml { .. })
+    ));
     let text = "  <Sen Ver=\"1\">\n <Stamp> 5 </Stamp>\n <Wrench Fx=\"1\" Fy=\"-2.5\" Fz=\"0\" \
                 Tx=\"1e-3\" Ty=\"0.0\" Tz=\"3\" />\n <IPOC>9</IPOC>\n</Sen>\n";
     let c = VehicleCommand::decode(text.as_bytes()).unwrap();
@@ -879,7 +913,7 @@ fn bad_vehicle_commands_are_classified() {
     let w_end = wrench[w..].find("/>").unwrap() + w + 2;
     let both = pose.replace("<IPOC>", &format!("{}<IPOC>", &wrench[w..w_end]));
     let neither = wrench.replace(&wrench[w..w_end], "");
-    let what = "set-point (exactly one element <Pose> or <Wrench>)";
+    let what = "set-point (exactly one element <Pose> or <Wrench>; <Twist> only with <Pose>)";
     for text in [both, neither] {
         assert_eq!(
             VehicleCommand::decode(text.as_bytes()),

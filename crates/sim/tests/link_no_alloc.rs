@@ -1,7 +1,8 @@
 //! Proves with a counting global allocator that the HLS's control loop over the arm link
 //! (the reading received and decoded, observe, OBSW, the supervised step, the command encoded
 //! and sent, the reference run and the metrics) allocates nothing once it is built, and
-//! neither does a watchdog event (a missed reading answered with the safe command).
+//! neither does a watchdog event (a missed reading answered with the safe command); nor does
+//! it over the arm and vehicle links of a vehicle facility.
 
 mod common;
 // The counting allocator of the workspace's own allocation tests.
@@ -14,7 +15,9 @@ use std::time::Duration;
 use counting_alloc::{allocations, Counting};
 use orbhls_sim::facility::Facility;
 use orbhls_sim::link::codec::{peek_header, ArmCommand, ArmState, Kind, MAX_PACKET};
-use orbhls_sim::link::{ArmLinkOptions, RemoteFacility};
+use orbhls_sim::link::{
+    serve, ArmLinkOptions, RemoteFacility, ServeOptions, VehicleLink, VehicleLinkOptions,
+};
 use orbhls_sim::plant::Actuation;
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario::{self, build};
@@ -99,5 +102,68 @@ fn the_control_loop_over_the_link_does_not_allocate() {
     });
     script.join().unwrap();
     assert!(!faulted);
+    assert_eq!(n_alloc, 0, "allocations in {} linked periods", steps - 50);
+}
+
+#[test]
+fn the_control_loop_over_the_arm_and_vehicle_links_does_not_allocate() {
+    // Scenario 1 on the admittance vehicle (M3) against the facility's own end of both links
+    // (in a thread, patient: every cycle answered), 1 s: 250 interface cycles.
+    let path = common::scenario_path("scenario1_vehicle.toml");
+    let mut config = scenario::load(&path).unwrap().config;
+    config.duration = 1.0;
+    let s = scenario::from_config(&path, config).unwrap();
+    let (n, steps) = (s.config.orbital.q0.len(), s.steps());
+    let loopback: std::net::SocketAddr = "127.0.0.1:0".parse().unwrap();
+    let arm = UdpSocket::bind(loopback).unwrap();
+    let vehicle = UdpSocket::bind(loopback).unwrap();
+    let (arm_addr, vehicle_addr) = (arm.local_addr().unwrap(), vehicle.local_addr().unwrap());
+    let served = s.clone();
+    let facility_end = std::thread::spawn(move || {
+        let opts = ServeOptions {
+            answer_window: 50.0,
+            wait: Duration::from_secs(20),
+            ..ServeOptions::default()
+        };
+        serve(&served, arm, Some(vehicle), &opts).unwrap()
+    });
+    let opts = ArmLinkOptions {
+        facility: arm_addr,
+        bind: loopback,
+        watchdog: 1000,
+        slack: 50.0,
+        connect_timeout: Duration::from_secs(20),
+    };
+    let v = VehicleLinkOptions::for_scenario(&s, Some(vehicle_addr), loopback)
+        .unwrap()
+        .unwrap();
+    let facility = RemoteFacility::new(n, DT, steps, opts)
+        .unwrap()
+        .with_vehicle(VehicleLink::new(DT, v).unwrap());
+    let obsw = build::obsw(&s).unwrap();
+    let reference_obsw = build::obsw(&s).unwrap();
+    let mut runner = Runner::with_facility(
+        &s,
+        &RunOptions::default(),
+        obsw,
+        reference_obsw,
+        Box::new(facility),
+    )
+    .unwrap();
+    for k in 0..50 {
+        runner.step(k).unwrap();
+    }
+    let mut faulted = false;
+    let n_alloc = allocations(|| {
+        for k in 50..steps {
+            faulted |= runner.step(k).unwrap();
+        }
+    });
+    let served = facility_end.join().unwrap();
+    assert!(!faulted);
+    assert_eq!(served.end, "complete");
+    assert_eq!(served.link.missed_cycles, 0);
+    let v = served.vehicle_link.unwrap();
+    assert_eq!((v.packets.answered, v.missed_cycles), (250, 0));
     assert_eq!(n_alloc, 0, "allocations in {} linked periods", steps - 50);
 }

@@ -4,7 +4,8 @@
 //!   XML) and the OBSW link, specified in `docs/protocol.md`; no allocation, no panic;
 //! - [`RemoteFacility`]: the HLS end of the arm link, a [`Facility`](crate::facility::Facility)
 //!   for the control loop; [`serve`]: the simulated facility's end, the clock master in
-//!   real time;
+//!   real time; the vehicle link's two ends, [`VehicleLink`] (joined to a
+//!   [`RemoteFacility`]) and [`VehicleServe`];
 //! - [`RemoteObsw`]: the HLS end of the OBSW link, an [`Obsw`](crate::obsw::Obsw);
 //!   [`serve_obsw`]: a scenario's example OBSW as its own process;
 //! - [`NetFaults`]: seeded loss, duplication, reordering and jitter for tests;
@@ -19,10 +20,14 @@ mod remote;
 mod serve;
 mod socket;
 mod timing;
+mod vehicle_remote;
+mod vehicle_serve;
 
 pub use netem::{Impairer, NetFaultCounts, NetFaults};
 pub use obsw_link::{serve_obsw, ObswLinkOptions, ObswServeSummary, RemoteObsw};
 pub use remote::{ArmLinkOptions, RemoteFacility};
-pub use serve::{serve, FacilitySummary, ServeOptions};
+pub use serve::{serve, vehicle_ratio, FacilitySummary, ServeOptions};
 pub use socket::{nonblocking, recv_from_until, recv_until, sleep_until, RECV_BUFFER};
 pub use timing::{LinkPeriod, LinkSummary, LinkTiming, Spread};
+pub use vehicle_remote::{VehicleCommandKind, VehicleLink, VehicleLinkOptions};
+pub use vehicle_serve::VehicleServe;

@@ -8,6 +8,11 @@
 //! command; [`ArmLinkOptions::watchdog`] in a row stop the run). A reading of a later cycle
 //! is kept for its period (reordering); one of an earlier cycle is counted (late, duplicate
 //! or out of order) and dropped; a packet that does not decode is counted by its class.
+//!
+//! On a vehicle facility the vehicle link ([`VehicleLink`]) joins it: at the periods that
+//! start an interface cycle the vehicle's state is waited for until the same deadline (a
+//! missed one is a watchdog event too) and answered after the arm's command; every period's
+//! reading carries the link's estimate of the vehicle's pose and twist.
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
@@ -19,6 +24,7 @@ use super::codec::{
 };
 use super::socket::{nonblocking, recv_until, RECV_BUFFER};
 use super::timing::{LinkPeriod, LinkSummary, LinkTiming};
+use super::vehicle_remote::VehicleLink;
 use crate::contact::ContactStatus;
 use crate::error::{Result, SimError};
 use crate::facility::{Facility, Sensed, Truth};
@@ -74,6 +80,7 @@ pub struct RemoteFacility {
     used: usize,
     missed_cycles: u64,
     period: LinkPeriod,
+    vehicle: Option<VehicleLink>,
 }
 
 impl RemoteFacility {
@@ -116,7 +123,18 @@ impl RemoteFacility {
             used: 0,
             missed_cycles: 0,
             period: LinkPeriod::default(),
+            vehicle: None,
         })
+    }
+
+    /// Joins the vehicle link (a vehicle facility): the readings carry the vehicle's
+    /// estimated pose and twist, and the commands go to the vehicle too.
+    pub fn with_vehicle(mut self, mut link: VehicleLink) -> Self {
+        let n = self.reading.q.len();
+        self.reading = Reading::new(n, true);
+        self.reading.vehicle = Some(link.measurement(0));
+        self.vehicle = Some(link);
+        self
     }
 
     /// The local address.
@@ -147,6 +165,9 @@ impl RemoteFacility {
             self.sock
                 .send_to(&self.out[..len], self.peer)
                 .map_err(|e| SimError::link("arm", format!("cannot send to {}: {e}", self.peer)))?;
+            if let Some(v) = self.vehicle.as_mut() {
+                v.hello()?;
+            }
             let step = (Instant::now() + Duration::from_millis(20)).min(until);
             while let Some(len) = recv_until(&self.sock, &mut self.buf, step) {
                 let at = Instant::now();
@@ -298,6 +319,14 @@ impl Facility for RemoteFacility {
         if self.ended {
             return Err(ended(k));
         }
+        let deadline = self.deadline(k32);
+        let mut vehicle_got = true;
+        if let Some(v) = self.vehicle.as_mut() {
+            if let Some(ipoc) = v.ipoc_at(k) {
+                vehicle_got = v.wait_for(ipoc, k, deadline);
+            }
+            self.reading.vehicle = Some(v.measurement(k));
+        }
         if !got {
             self.period = LinkPeriod {
                 seq: k32,
@@ -313,7 +342,7 @@ impl Facility for RemoteFacility {
             current: &self.reading,
             stamp: self.stamp,
             contact,
-            missed: !got,
+            missed: !got || !vehicle_got,
         })
     }
 
@@ -332,6 +361,11 @@ impl Facility for RemoteFacility {
             let elapsed = at.elapsed();
             self.timing.answered(elapsed);
             self.period.answer_us = elapsed.as_secs_f64() * 1e6;
+        }
+        if let Some(v) = self.vehicle.as_mut() {
+            if let Some(ipoc) = v.ipoc_at(k) {
+                v.answer(ipoc, act, stamp_ns)?;
+            }
         }
         Ok(())
     }
@@ -372,6 +406,10 @@ impl Facility for RemoteFacility {
 
     fn link_summary(&mut self) -> Option<LinkSummary> {
         Some(self.summary())
+    }
+
+    fn vehicle_link_summary(&mut self) -> Option<LinkSummary> {
+        self.vehicle.as_ref().map(VehicleLink::summary)
     }
 }
 

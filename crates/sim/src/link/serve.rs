@@ -8,6 +8,10 @@
 //! or when the HLS has not answered [`ServeOptions::watchdog`] cycles in a row, it says
 //! goodbye. Seeded network faults ([`NetFaults`]) act on the readings it sends (loss,
 //! duplication, reordering, jitter) and on the commands it receives (loss).
+//!
+//! A vehicle facility serves the vehicle link too ([`VehicleServe`]): at the arm cycles that
+//! start an interface cycle it sends the vehicle's `<Rob>` before the arm's reading, and
+//! waits for the `<Sen>` after the arm's answer, within the same window.
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
@@ -20,6 +24,7 @@ use super::codec::{
 use super::netem::{Impairer, NetFaultCounts, NetFaults};
 use super::socket::{nonblocking, recv_from_until, sleep_until, RECV_BUFFER};
 use super::timing::{LinkSummary, LinkTiming};
+use super::vehicle_serve::VehicleServe;
 use crate::error::{Result, SimError};
 use crate::facility::{Facility, SimulatedFacility};
 use crate::plant::{Actuation, PlantStats};
@@ -69,8 +74,14 @@ pub struct FacilitySummary {
     pub end: String,
     /// The facility end of the arm link.
     pub link: LinkSummary,
-    /// What the injected faults did.
+    /// The facility end of the vehicle link (a vehicle facility).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle_link: Option<LinkSummary>,
+    /// What the injected faults did on the arm link.
     pub injected: NetFaultCounts,
+    /// What the injected faults did on the vehicle link.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle_injected: Option<NetFaultCounts>,
     /// The limits the plant hit.
     pub torque_saturated_steps: usize,
     /// The real-time settings of the loop.
@@ -91,27 +102,79 @@ struct Session {
     timing: LinkTiming,
     impair: Impairer,
     missed_cycles: u64,
+    vehicle: Option<VehicleServe>,
 }
 
-/// Serves scenario `s` on the bound socket `sock` until the session ends.
-pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<FacilitySummary> {
+/// Control periods per interface cycle of the vehicle link: `None` for a fixed-base
+/// facility; 1 for the impedance vehicle, whose wrench the facility takes every period; for
+/// the admittance vehicle its interface period `1 / interface_hz` (4 at 250 Hz and 1 kHz),
+/// an error unless that is a whole number of periods.
+pub fn vehicle_ratio(s: &Scenario) -> Result<Option<usize>> {
+    use crate::scenario::config::FacilityKind;
     let c = &s.config;
-    if c.facility.kind != crate::scenario::config::FacilityKind::FixedBase {
-        return Err(SimError::link(
-            "arm",
-            "`facility serve` drives the fixed-base facility; the vehicle link is not served yet",
+    match c.facility.kind {
+        FacilityKind::FixedBase => return Ok(None),
+        FacilityKind::ImpedanceVehicle => return Ok(Some(1)),
+        FacilityKind::AdmittanceVehicle => {}
+    }
+    let x = 1.0 / (c.facility.vehicle.interface_hz * c.dt);
+    let r = x.round();
+    if r < 1.0 || (x - r).abs() > 1e-6 {
+        return Err(SimError::config(
+            "facility.vehicle.interface_hz",
+            format!(
+                "the vehicle link's period 1/interface_hz must be a whole number of control \
+                 periods dt = {} s (it is {x} periods)",
+                c.dt
+            ),
         ));
+    }
+    Ok(Some(r as usize))
+}
+
+/// Serves scenario `s` on the bound socket `sock` (and a vehicle facility's vehicle link on
+/// `vehicle`) until the session ends.
+pub fn serve(
+    s: &Scenario,
+    sock: UdpSocket,
+    vehicle: Option<UdpSocket>,
+    opts: &ServeOptions,
+) -> Result<FacilitySummary> {
+    let c = &s.config;
+    let ratio = vehicle_ratio(s)?;
+    if ratio.is_some() != vehicle.is_some() {
+        let m = if ratio.is_some() {
+            "the scenario's facility has a vehicle: serve its vehicle link too (--vehicle-bind)"
+        } else {
+            "the scenario's facility is fixed-base: it has no vehicle link"
+        };
+        return Err(SimError::link("vehicle", m));
     }
     nonblocking(&sock, "arm")?;
     let n = c.orbital.q0.len();
     let mut facility = Runner::simulated_facility(s, opts.seed.unwrap_or(c.seed))?;
     let peer = wait_for_hello(&sock, opts.wait)?;
+    let vehicle = match (vehicle, ratio) {
+        (Some(v), Some(r)) => Some(VehicleServe::open(
+            v,
+            r,
+            c.dt,
+            opts.faults,
+            opts.fault_seed,
+            opts.wait,
+        )?),
+        _ => None,
+    };
+    let pose0 = facility
+        .truth()
+        .and_then(|x| x.base)
+        .map_or(orbhls_core::Se3::identity(), |b| b.pose);
     let mut session = Session {
         sock,
         peer,
         reading: ArmState::new(n),
         cmd: ArmCommand::new(n),
-        act: Actuation::new(n, orbhls_core::Se3::identity()),
+        act: Actuation::new(n, pose0),
         buf: vec![0; RECV_BUFFER],
         tx: vec![0; RECV_BUFFER],
         tracker: SeqTracker::new(),
@@ -119,6 +182,7 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
         timing: LinkTiming::new(c.dt),
         impair: Impairer::new(opts.faults, opts.fault_seed),
         missed_cycles: 0,
+        vehicle,
     };
     session.reading.has_qd = true;
     let (cycles, end) = session.run(&mut facility, s.steps(), c.dt, opts)?;
@@ -131,6 +195,8 @@ pub fn serve(s: &Scenario, sock: UdpSocket, opts: &ServeOptions) -> Result<Facil
         steps: s.steps(),
         end: end.to_string(),
         injected: session.impair.counts(),
+        vehicle_link: session.vehicle.as_ref().map(VehicleServe::summary),
+        vehicle_injected: session.vehicle.as_ref().map(VehicleServe::injected),
         link: session.timing.summary(
             "arm",
             session.peer.to_string(),
@@ -173,10 +239,17 @@ impl Session {
             let t = k as f64 * dt;
             let due = start + Duration::from_secs_f64(t);
             self.idle_until(due);
-            let sent = self.send_reading(facility, k, t)?;
+            let (sent, rob) = self.send_reading(facility, k, t)?;
             // From the send: a late wake-up of this loop does not take the HLS's time.
             let window = sent + Duration::from_secs_f64(opts.answer_window * dt);
-            match self.wait_answer(k as u32, window) {
+            let answer = self.wait_answer(k as u32, window);
+            if let (Some(v), Some((ipoc, v_sent))) = (self.vehicle.as_mut(), rob) {
+                // The vehicle's own watchdog, in interface cycles.
+                if v.take_answer(ipoc, v_sent, window, &mut self.act) >= opts.watchdog {
+                    return Ok((k, "watchdog"));
+                }
+            }
+            match answer {
                 Answer::Command => {
                     in_row = 0;
                     self.timing.answered(sent.elapsed());
@@ -207,23 +280,36 @@ impl Session {
         sleep_until(t);
     }
 
-    /// Samples the facility and sends reading `k`; returns when it was sent.
-    fn send_reading(&mut self, f: &mut SimulatedFacility, k: usize, t: f64) -> Result<Instant> {
+    /// Samples the facility and sends reading `k` (after the vehicle's state, at the start
+    /// of an interface cycle); returns when it was sent, and the vehicle state's `IPOC` and
+    /// when it was sent.
+    fn send_reading(
+        &mut self,
+        f: &mut SimulatedFacility,
+        k: usize,
+        t: f64,
+    ) -> Result<(Instant, Option<(u64, Instant)>)> {
+        let stamp_ns = (t * 1e9).round() as u64;
         let sensed = f.sense(k, t)?;
+        let mut rob = None;
+        if let (Some(v), Some(m)) = (self.vehicle.as_mut(), sensed.reading.vehicle) {
+            if let Some(ipoc) = v.ipoc_at(k) {
+                rob = Some((ipoc, v.send_state(ipoc, stamp_ns, m.pose)?));
+            }
+        }
         self.reading.q.copy_from_slice(&sensed.reading.q);
         self.reading.qd.copy_from_slice(&sensed.reading.qd);
         self.reading.wrench = sensed.reading.f_e;
         // The cycle's time on the facility's clock (the reading may be older: the scenario's
         // measurement delay); the HLS checks that it advances.
         let _ = sensed.stamp;
-        let stamp_ns = (t * 1e9).round() as u64;
         self.reading.tau_measured.copy_from_slice(&f.applied().tau);
         let len = self
             .reading
             .encode(k as u32, stamp_ns, &mut self.tx)
             .map_err(|e| SimError::link("arm", e.to_string()))?;
         self.impair.send(&self.sock, self.peer, &self.tx[..len]);
-        Ok(Instant::now())
+        Ok((Instant::now(), rob))
     }
 
     /// Waits for the command echoing `k` until `window`.

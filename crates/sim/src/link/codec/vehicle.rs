@@ -1,6 +1,7 @@
 //! The vehicle link (RSI-like XML over UDP, every 4 ms): the facility's vehicle pose
 //! ([`VehicleState`], root `<Rob>`) and the HLS's answer echoing its `IPOC` cycle counter
-//! ([`VehicleCommand`], root `<Sen>`), a pose set-point (M3, P1) or a wrench (M2).
+//! ([`VehicleCommand`], root `<Sen>`), a pose set-point (M3, P1), with its body twist as a
+//! feed-forward where the HLS gives one, or a wrench (M2).
 //!
 //! Encoding formats into the caller's buffer through a `core::fmt::Write` cursor; decoding
 //! scans the bytes as `str`. Numbers are written in the shortest form that parses back to the
@@ -11,7 +12,7 @@ use core::fmt::{self, Write};
 
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
 use orbhls_core::spatial::{Mat3, Vec3};
-use orbhls_core::{Force, Se3};
+use orbhls_core::{Force, Motion, Se3};
 
 use super::{check_rotation, CodecError, MAX_PACKET, ROTATION_TOL, VERSION};
 
@@ -31,6 +32,9 @@ pub struct VehicleState {
 pub enum VehicleSetpoint {
     /// A pose set-point of `{B}` in the lab frame (M3, P1), m.
     Pose(Se3),
+    /// A pose set-point with the body twist of `{B}` as a feed-forward (`<Pose>` and
+    /// `<Twist>`: m/s and rad/s, in `{B}`).
+    PoseTwist(Se3, Motion),
     /// An actuation wrench `[f; n]` in `{B}` (impedance vehicle, M2), N and N m.
     Wrench(Force),
 }
@@ -78,6 +82,16 @@ const POSE: [(&str, &str); 7] = [
     ("Qz", "attribute Qz of <Pose>"),
 ];
 
+/// The attributes of `<Twist>` in order (linear, then angular velocity).
+const TWIST: [(&str, &str); 6] = [
+    ("Vx", "attribute Vx of <Twist>"),
+    ("Vy", "attribute Vy of <Twist>"),
+    ("Vz", "attribute Vz of <Twist>"),
+    ("Wx", "attribute Wx of <Twist>"),
+    ("Wy", "attribute Wy of <Twist>"),
+    ("Wz", "attribute Wz of <Twist>"),
+];
+
 /// The attributes of `<Wrench>` in order (force, then moment).
 const WRENCH: [(&str, &str); 6] = [
     ("Fx", "attribute Fx of <Wrench>"),
@@ -121,13 +135,17 @@ impl VehicleCommand {
         start(&mut c, &SEN, self.stamp_ns)?;
         match &self.setpoint {
             VehicleSetpoint::Pose(g) => write_pose(&mut c, g)?,
+            VehicleSetpoint::PoseTwist(g, v) => {
+                write_pose(&mut c, g)?;
+                write_twist(&mut c, v)?;
+            }
             VehicleSetpoint::Wrench(f) => write_wrench(&mut c, f)?,
         }
         end(&mut c, &SEN, self.ipoc)?;
         c.finish()
     }
     /// Decodes an XML message: size, version, elements (exactly one of `<Pose>` and
-    /// `<Wrench>`), finite numbers, unit quaternion.
+    /// `<Wrench>`, `<Twist>` only with `<Pose>`), finite numbers, unit quaternion.
     pub fn decode(buf: &[u8]) -> Result<Self, CodecError> {
         let body = open(buf, &SEN)?;
         let stamp_ns = text_u64(body, "<Stamp>", "</Stamp>", "element <Stamp>")?;
@@ -217,6 +235,13 @@ fn write_pose(c: &mut Cursor<'_>, g: &Se3) -> Result<(), CodecError> {
         &[p.x, p.y, p.z, q.w, q.i, q.j, q.k],
         "Pose",
     )
+}
+
+/// Writes `<Twist .../>`, linear velocity first.
+fn write_twist(c: &mut Cursor<'_>, v: &Motion) -> Result<(), CodecError> {
+    let (l, a) = (&v.lin, &v.ang);
+    let x = [l.x, l.y, l.z, a.x, a.y, a.z];
+    write_element(c, "<Twist", &TWIST, &x, "Twist")
 }
 
 /// Writes `<Wrench .../>`, force first.
@@ -372,13 +397,26 @@ fn read_wrench(tag: &str) -> Result<Force, CodecError> {
     Ok(Force::new(Vec3::new(fx, fy, fz), Vec3::new(tx, ty, tz)))
 }
 
-/// Reads the command's set-point: exactly one of `<Pose>` and `<Wrench>`.
+/// Reads a twist from the attributes of `<Twist>`.
+fn read_twist(tag: &str) -> Result<Motion, CodecError> {
+    let [vx, vy, vz, wx, wy, wz] = numbers(tag, &TWIST, "Twist")?;
+    Ok(Motion::new(Vec3::new(vx, vy, vz), Vec3::new(wx, wy, wz)))
+}
+
+/// Reads the command's set-point: exactly one of `<Pose>` and `<Wrench>`, and `<Twist>`
+/// only with `<Pose>`.
 fn read_setpoint(body: &str) -> Result<VehicleSetpoint, CodecError> {
-    match (empty_element(body, "<Pose"), empty_element(body, "<Wrench")) {
-        (Some(p), None) => read_pose(p).map(VehicleSetpoint::Pose),
-        (None, Some(w)) => read_wrench(w).map(VehicleSetpoint::Wrench),
+    let twist = empty_element(body, "<Twist");
+    match (
+        empty_element(body, "<Pose"),
+        empty_element(body, "<Wrench"),
+        twist,
+    ) {
+        (Some(p), None, None) => read_pose(p).map(VehicleSetpoint::Pose),
+        (Some(p), None, Some(v)) => Ok(VehicleSetpoint::PoseTwist(read_pose(p)?, read_twist(v)?)),
+        (None, Some(w), None) => read_wrench(w).map(VehicleSetpoint::Wrench),
         _ => Err(CodecError::Xml {
-            what: "set-point (exactly one element <Pose> or <Wrench>)",
+            what: "set-point (exactly one element <Pose> or <Wrench>; <Twist> only with <Pose>)",
         }),
     }
 }

@@ -154,3 +154,44 @@ fn cli_prints_the_table_and_writes_the_json() {
         "{v}"
     );
 }
+
+#[test]
+fn cli_asks_for_sched_fifo_and_reports_what_it_got() {
+    // SCHED_FIFO at priority 10 on CPU 0 for 50 ms: granted where the process may (root with
+    // CAP_SYS_NICE, or an RLIMIT_RTPRIO), otherwise ordinary scheduling and a warning naming
+    // it; the report says which.
+    let json = temp_path("budget_fifo.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_orbhls"))
+        .arg("budget")
+        .arg(scenario_path("scenario1_lwr4.toml"))
+        .args(["--method", "m1", "--rate", "1000", "--seconds", "0.05"])
+        .args(["--priority", "10", "--cpu", "0", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    std::fs::remove_file(&json).unwrap();
+    check_report(&v, 1000.0, 50);
+    let warned = |what: &str| {
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains(what))
+    };
+    println!("policy {} priority {} cpu {}", v["policy"], v["priority"], v["cpu"]);
+    if v["policy"] == "SCHED_FIFO" {
+        assert_eq!(v["priority"], 10, "{v}");
+        assert!(!warned("SCHED_OTHER"), "{v}");
+    } else {
+        assert_eq!(v["policy"], "SCHED_OTHER", "{v}");
+        assert!(v["priority"].is_null() && warned("SCHED_OTHER"), "{v}");
+    }
+    assert!(v["cpu"] == 0 || warned("not pinned"), "{v}");
+}

@@ -51,6 +51,16 @@ impl JointShape {
         JointShape::General
     }
 
+    /// The axis `k` and the sign of an axis rotation (`None` for a general joint): its motion
+    /// subspace is `S = sign · e_{3+k}` (linear first).
+    #[inline(always)]
+    pub(crate) fn axis(self) -> Option<(usize, f64)> {
+        match self {
+            JointShape::AxisRotation { k, sign } => Some((k, sign)),
+            JointShape::General => None,
+        }
+    }
+
     /// `X_T ∘ R_k(±q)` for an axis rotation (`None` for a general joint).
     #[inline(always)]
     pub(crate) fn pose(self, placement: &Se3, q: f64) -> Option<Se3> {

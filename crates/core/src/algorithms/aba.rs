@@ -9,7 +9,7 @@ use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Motion, Se3, Vec6};
+use crate::spatial::{Force, Mat6, Motion, Se3, Vec6};
 
 /// Forward dynamics with gravity; result in `data.ddq`.
 pub fn aba(
@@ -43,14 +43,24 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         }
     }
     for i in (1..nb).rev() {
-        let s = model.joints()[i].subspace().to_vec6();
-        let u = data.ia[i] * s;
-        let d = s.dot(&u);
-        let uu = tau[model.v_index(i)] - s.dot(&data.pa[i]);
+        let tau_i = tau[model.v_index(i)];
+        let (u, d, uu) = match model.shapes()[i].axis() {
+            // S = ±e_{3+k}: U is a column of I^A, D and u single entries.
+            Some((k, sign)) => {
+                let col = 3 + k;
+                let u: Vec6 = data.ia[i].column(col) * sign;
+                (u, data.ia[i][(col, col)], tau_i - sign * data.pa[i][col])
+            }
+            None => {
+                let s = model.joints()[i].subspace().to_vec6();
+                let u = data.ia[i] * s;
+                (u, s.dot(&u), tau_i - s.dot(&data.pa[i]))
+            }
+        };
         data.u[i] = u;
         data.d[i] = d;
         data.uu[i] = uu;
-        let ia = data.ia[i] - u * u.transpose() / d;
+        let ia = articulated_less_joint(&data.ia[i], &u, d);
         let pa = data.pa[i] + ia * data.c[i].to_vec6() + u * (uu / d);
         // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
         let p = model.parents()[i];
@@ -60,6 +70,18 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
             .act_force(x, &Force::from_vec6(&pa))
             .to_vec6();
     }
+}
+
+/// `I^a = I^A − U Uᵀ / D`, by entries, each rounded as `(U_r U_c) / D`.
+#[inline(always)]
+fn articulated_less_joint(ia: &Mat6, u: &Vec6, d: f64) -> Mat6 {
+    let mut out = *ia;
+    for c in 0..6 {
+        for r in 0..6 {
+            out[(r, c)] -= u[r] * u[c] / d;
+        }
+    }
+    out
 }
 
 /// Third pass: accelerations from the root out.

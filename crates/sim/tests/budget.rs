@@ -185,7 +185,10 @@ fn cli_asks_for_sched_fifo_and_reports_what_it_got() {
             .iter()
             .any(|w| w.as_str().unwrap().contains(what))
     };
-    println!("policy {} priority {} cpu {}", v["policy"], v["priority"], v["cpu"]);
+    println!(
+        "policy {} priority {} cpu {}",
+        v["policy"], v["priority"], v["cpu"]
+    );
     if v["policy"] == "SCHED_FIFO" {
         assert_eq!(v["priority"], 10, "{v}");
         assert!(!warned("SCHED_OTHER"), "{v}");

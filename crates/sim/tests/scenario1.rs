@@ -5,10 +5,10 @@
 //! - P0 drifts more than P1; on an exact, frictionless plant it barely drifts (delays and
 //!   noise only), and the scenario's gravity-compensation error alone makes it drift more than
 //!   10 times as much (the residual torques the OBSW applies at rest, Sec. VI);
-//! - M1 follows the reference orbital robot before contact (spacecraft pose within 1 mm and
-//!   1 mrad, joints within 0.02 rad despite the plant's model errors and friction), and its
-//!   momentum gain from the pushes matches the reference's within 5 % (the F/T threshold and
-//!   delay cut the edges of the pushes).
+//! - M1 follows the reference orbital robot (spacecraft pose within 0.1 mm and 0.1 mrad,
+//!   which P1 misses; joints within 0.015 rad despite the plant's model errors and friction),
+//!   and its momentum gain from the pushes matches the reference's within 1 % (the F/T
+//!   threshold and delay cut the edges of the pushes).
 //!
 //! The runs stop at 12 s, after both pushes.
 
@@ -84,12 +84,26 @@ fn p0_drifts_from_the_gravity_compensation_error() {
 #[test]
 fn m1_follows_the_reference_and_gains_the_pushes_momentum() {
     let m1 = run_with(Method::M1, |_| {});
-    let e = m1.tracking_error;
+    let p1 = run_with(Method::P1, |_| {});
+    let (e, b) = (m1.tracking_error, p1.tracking_error);
+    println!("tracking M1 {e:?}\n         P1 {b:?}");
+    // The spacecraft's pose: M1 computes it from the measured joints through the
+    // Lagrange-Poincaré maps, so its error is the sensors' noise and the loop's delay
+    // (measured 5.3e-5 m and 5.5e-5 rad); P1 integrates the spacecraft with a filtered,
+    // lagging joint acceleration (docs/method.md, P1), and its error grows with the momentum
+    // that lag creates (measured 2.3e-4 m, 2.7e-4 rad).
+    let pose = 1e-4;
     assert!(
-        e.base_position_max < 1e-3 && e.base_rotation_max < 1e-3,
+        e.base_position_max < pose && e.base_rotation_max < pose,
         "{e:?}"
     );
-    assert!(e.q_max < 0.02, "{e:?}");
+    assert!(
+        b.base_position_max > pose && b.base_rotation_max > pose,
+        "P1 must miss what M1 meets: {b:?}"
+    );
+    // The joints: both methods close the same joint loop through the real arm, so the error
+    // is the plant's model errors and friction, shared (measured 7.3e-3 and 7.0e-3 rad).
+    assert!(e.q_max < 0.015 && b.q_max < 0.015, "{e:?} {b:?}");
     assert_eq!(m1.contact.first_s, Some(8.0));
     assert_eq!(m1.contact.count, 2);
     let (g, r) = (m1.contact.momentum_gain, m1.reference.contact.momentum_gain);
@@ -97,12 +111,14 @@ fn m1_follows_the_reference_and_gains_the_pushes_momentum() {
         r.linear > 0.5,
         "the pushes must move the spacecraft ({r:?})"
     );
+    // The F/T threshold and delay cut the edges of the pushes: measured 0.13 % (linear) and
+    // 0.05 % (angular) less than the reference's gain.
     assert!(
-        (g.linear / r.linear - 1.0).abs() < 0.05,
+        (g.linear / r.linear - 1.0).abs() < 0.01,
         "gain {g:?} vs reference {r:?}"
     );
     assert!(
-        (g.angular / r.angular - 1.0).abs() < 0.05,
+        (g.angular / r.angular - 1.0).abs() < 0.01,
         "gain {g:?} vs reference {r:?}"
     );
 }

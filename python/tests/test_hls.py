@@ -305,17 +305,17 @@ def test_limit_tolerance(floating, fixed):
 # --- closed loops ----------------------------------------------------------------------------
 
 
-def run_m1_loop(m1, plant, steps, g0=None):
+def run_m1_loop(m1, plant, steps, g0=None, dt=DT):
     """A fixed-base LWR-4 plant (semi-implicit Euler on Model.aba) driven by M1.step."""
     q, qd = Q0.copy(), np.zeros(7)
     m1.reset(q, qd, base_pose=np.eye(4) if g0 is None else g0, base_twist=V0)
     log = []
     for _ in range(steps):
-        tau = m1.step(q, qd, obsw(q, qd), dt=DT)
+        tau = m1.step(q, qd, obsw(q, qd), dt=dt)
         log.append((q.copy(), qd.copy(), m1.momentum, m1.base_pose, m1.base_twist))
         qdd = plant.aba(q, qd, tau)
-        qd = qd + DT * qdd
-        q = q + DT * qd
+        qd = qd + dt * qdd
+        q = q + dt * qd
     return log
 
 
@@ -335,21 +335,33 @@ def test_m1_loop_keeps_the_momentum_map(m1, fixed, floating, rng):
     assert np.max(np.abs(g_end - g0)) > 1e-3  # and so did the spacecraft
 
 
-def test_m1_loop_follows_the_orbital_robot(fixed, free):
-    """The facility arm under M1 moves as the free-floating orbital robot would (Theorem 1)."""
-    steps = 500
-    log = run_m1_loop(orbhls.M1(free, fixed, TOOL), fixed, steps)
+def m1_loop_errors(free, fixed, dt, duration=0.5):
+    """The largest joint and spacecraft-pose errors of the M1 loop against the free-floating
+    orbital robot integrated alone at period ``dt`` (semi-implicit Euler for the joints)."""
+    steps = round(duration / dt)
+    log = run_m1_loop(orbhls.M1(free, fixed, TOOL), fixed, steps, dt=dt)
     q, qd, g, v_b = Q0.copy(), np.zeros(7), np.eye(4), V0.copy()
     err_q = err_g = 0.0
     for k in range(steps):
         err_q = max(err_q, np.max(np.abs(q - log[k][0])))
         err_g = max(err_g, np.max(np.abs(g - log[k][3])))
         acc = free.aba(q, np.concatenate([v_b, qd]), np.concatenate([np.zeros(6), obsw(q, qd)]))
-        g = g @ exp_se3(DT * v_b)
-        v_b = v_b + DT * acc[:6]
-        qd = qd + DT * acc[6:]
-        q = q + DT * qd
-    assert err_q < 2e-3 and err_g < 2e-3, (err_q, err_g)
+        g = g @ exp_se3(dt * v_b)
+        v_b = v_b + dt * acc[:6]
+        qd = qd + dt * acc[6:]
+        q = q + dt * qd
+    return err_q, err_g
+
+
+def test_m1_loop_follows_the_orbital_robot(fixed, free):
+    """The facility arm under M1 moves as the free-floating orbital robot would (Theorem 1):
+    the two differ only by how each is integrated, a first-order difference in dt, so the
+    errors halve with the period."""
+    err_q, err_g = m1_loop_errors(free, fixed, DT)
+    half_q, half_g = m1_loop_errors(free, fixed, DT / 2)
+    print(f"dt: q {err_q:.3e}, pose {err_g:.3e}; dt/2: q {half_q:.3e}, pose {half_g:.3e}")
+    assert err_q < 5e-6 and err_g < 1.2e-4, (err_q, err_g)
+    assert 0.4 < half_q / err_q < 0.6 and 0.4 < half_g / err_g < 0.6
 
 
 def m2_momentum_drift(m2, vehicle, dt, duration=0.2):

@@ -235,13 +235,33 @@ fn admittance_arm_feels_the_imposed_base_motion() {
 #[test]
 fn torque_limits_saturate_and_are_counted() {
     let model = lwr4(Root::Fixed);
-    let mut p = FixedBase::new(arm(model), &Q0, &[0.0; 7], RK1);
-    let mut cmd = Actuation::new(7, Se3::identity());
-    cmd.tau[6] = 1000.0;
+    let limit = model.limits()[6].effort;
+    assert_eq!(limit, 30.0, "joint 6's limit in lwr4.urdf");
+    let mut p = FixedBase::new(arm(model.clone()), &Q0, &[0.0; 7], RK1);
+    let mut at_limit = FixedBase::new(arm(model), &Q0, &[0.0; 7], RK1);
     let env = free_env();
-    p.advance(&cmd, &env, 0.0, 1e-4).unwrap();
-    assert_eq!(p.stats().torque_saturated, 1);
+    for (sign, k) in [(1.0, 0), (-1.0, 1)] {
+        let t = k as f64 * 1e-4;
+        let mut cmd = Actuation::new(7, Se3::identity());
+        cmd.tau[6] = sign * 1000.0;
+        p.advance(&cmd, &env, t, 1e-4).unwrap();
+        assert_eq!(p.stats().torque_saturated, k + 1);
+        // The plant moved exactly as under the limit itself: the command was clamped to it.
+        cmd.tau[6] = sign * limit;
+        at_limit.advance(&cmd, &env, t, 1e-4).unwrap();
+        assert_eq!(
+            at_limit.stats().torque_saturated,
+            0,
+            "the limit is not beyond it"
+        );
+        assert_eq!((p.q(), p.qd()), (at_limit.q(), at_limit.qd()));
+    }
+    let mut cmd = Actuation::new(7, Se3::identity());
     cmd.tau[6] = 29.0;
-    p.advance(&cmd, &env, 1e-4, 1e-4).unwrap();
-    assert_eq!(p.stats().torque_saturated, 1, "30 N m is joint 6's limit");
+    p.advance(&cmd, &env, 2e-4, 1e-4).unwrap();
+    assert_eq!(
+        p.stats().torque_saturated,
+        2,
+        "below the limit: not counted"
+    );
 }

@@ -54,10 +54,16 @@ fn m3_keeps_the_momentum_and_the_contact_gain_p1_does_not() {
     // Through the contact: measured M3 −0.6 % (linear) and +0.8 % (angular) from the
     // reference's gain, P1 +0.9 % and +2.3 %.
     let r = m3.reference.contact.momentum_gain;
-    assert!(r.linear > 10.0, "the contact must move the spacecraft ({r:?})");
+    assert!(
+        r.linear > 10.0,
+        "the contact must move the spacecraft ({r:?})"
+    );
     let (g3, g1) = (m3.contact.momentum_gain, p1.contact.momentum_gain);
     println!("gain: M3 {g3:?}, P1 {g1:?}, reference {r:?}");
     assert!(rel(g3.linear, r.linear) < 0.015, "M3 {g3:?} vs {r:?}");
     assert!(rel(g3.angular, r.angular) < 0.015, "M3 {g3:?} vs {r:?}");
-    assert!(rel(g1.angular, r.angular) > 0.015, "P1 must miss it: {g1:?} vs {r:?}");
+    assert!(
+        rel(g1.angular, r.angular) > 0.015,
+        "P1 must miss it: {g1:?} vs {r:?}"
+    );
 }

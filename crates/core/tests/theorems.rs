@@ -3,10 +3,11 @@
 //! same OBSW (joint PD plus a spacecraft wrench) and the same scripted push at the tool.
 //!
 //! - Theorem 1 (eq. 13): a fixed-base OGFM whose link masses, centres of mass and inertias
-//!   differ by up to ±40 % reproduces `q`, `q̇`, `g_b`, `V_b` to 1e-6.
+//!   differ by up to ±40 % reproduces `q`, `q̇`, `g_b`, `V_b` to the integrator's truncation
+//!   error (at most 5e-9).
 //! - Theorem 2 (eq. 14): with identical arm and locked inertia the paper's vehicle map keeps
-//!   `(g_b, μ)` to 1e-6; on a 20 kg vehicle it keeps `μ` (1e-6) but not `g_b` (error > 0.05),
-//!   while the general map keeps `g_b`, `V_b` and `q` (1e-6).
+//!   `(g_b, μ)` to rounding (1e-14); on a 20 kg vehicle it keeps `μ` (1e-7) but not `g_b`
+//!   (error > 0.1), while the general map keeps `g_b`, `V_b` and `q` to rounding (4e-13).
 
 mod common;
 
@@ -259,8 +260,12 @@ fn theorem1_fixed_base_ogfm_with_different_arm_reproduces_orbital_robot() {
     let e = errors(&run, &reference);
     let moved = pose_error(&reference[0].g_b, &reference[STEPS].g_b);
     assert!(moved > 1e-2, "the spacecraft must move ({moved})");
-    for (name, err) in ["q", "qd", "g_b", "V_b"].iter().zip(e) {
-        assert!(err < 1e-6, "Theorem 1: {name} error {err:e}");
+    // The two systems are integrated apart, in their own coordinates, so they agree to the
+    // integrator's truncation error (RKMK4 at 1 ms), not to rounding: measured q 6.5e-11,
+    // q̇ 2.2e-10, g_b 5.0e-9, V_b 2.0e-9; the bounds are ten times those.
+    let bounds = [1e-9, 3e-9, 5e-8, 2e-8];
+    for ((name, err), bound) in ["q", "qd", "g_b", "V_b"].iter().zip(e).zip(bounds) {
+        assert!(err < bound, "Theorem 1: {name} error {err:e}");
     }
     println!(
         "Theorem 1 on a ±40 % OGFM: errors q {:.1e}, q̇ {:.1e}, g_b {:.1e}, V_b {:.1e}",
@@ -380,8 +385,9 @@ fn theorem2_paper_map_with_identical_locked_inertia_keeps_pose_and_locked_veloci
     let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()).unwrap());
     let run = run_m2(&vehicle_manipulator(None), VehicleMap::Paper, &reference);
     let e = errors(&run, &reference);
+    // The same system in other coordinates: rounding only (measured at most 1.3e-15).
     assert!(
-        e[2] < 1e-6 && e[4] < 1e-6 && e[0] < 1e-6,
+        e[2] < 1e-14 && e[4] < 1e-14 && e[0] < 1e-14,
         "paper map, identical: g_b {:e}, μ {:e}, q {:e}",
         e[2],
         e[4],
@@ -394,15 +400,18 @@ fn theorem2_gap_paper_map_keeps_mu_not_pose_general_map_keeps_both() {
     let reference = reference(&orbital_lwr4().with_gravity(Vec3::zeros()).unwrap());
     let vm = vehicle_manipulator(Some(small_vehicle()));
     let paper = errors(&run_m2(&vm, VehicleMap::Paper, &reference), &reference);
-    assert!(paper[4] < 1e-6, "paper map keeps μ: {:e}", paper[4]);
+    // μ to the integrator's truncation (measured 1.0e-8); the pose off by 0.28 rad or m.
+    assert!(paper[4] < 1e-7, "paper map keeps μ: {:e}", paper[4]);
     assert!(
-        paper[2] > 0.05,
+        paper[2] > 0.1,
         "paper map on a different vehicle loses g_b: {:e}",
         paper[2]
     );
     let general = errors(&run_m2(&vm, VehicleMap::General, &reference), &reference);
+    // The general map makes the vehicle-manipulator obey the orbital robot's own equations,
+    // so only rounding separates them (measured at most 3.7e-14, for q̇).
     for (name, err) in ["q", "qd", "g_b", "V_b"].iter().zip(general) {
-        assert!(err < 1e-6, "general map: {name} error {err:e}");
+        assert!(err < 4e-13, "general map: {name} error {err:e}");
     }
     println!(
         "Theorem 2 gap on a 20 kg vehicle: paper map pose error {:.3}, general map {:.1e}",

@@ -112,7 +112,7 @@ def test_construction_errors(floating, fixed, vehicle):
 # --- reset, observe, step -------------------------------------------------------------------
 
 
-def test_reset_and_observe(any_hls, floating, vehicle, rng):
+def test_reset_and_observe(any_hls, floating, vehicle, rng, request):
     g0, qd0 = random_pose(rng), rng.uniform(-0.3, 0.3, 7)
     any_hls.reset(Q0, qd0, base_pose=g0, base_twist=V0)
     close(any_hls.base_pose, g0, 0.0)
@@ -125,9 +125,10 @@ def test_reset_and_observe(any_hls, floating, vehicle, rng):
     close(s["q"], Q0, 0.0)
     close(s["qd"], qd0, 0.0)
     close(s["base_pose"], g0, 1e-12)
-    if any_hls.method == "m2" and not np.allclose(s["base_twist"], V0, atol=1e-12):
+    if request.node.callspec.params["any_hls"] == "m2-paper":
         # The paper's map (Theorem 2) matches the locked velocity of the vehicle-manipulator,
-        # mu = V_v + A_l(vehicle) qdot, not its twist.
+        # mu = V_v + A_l(vehicle) qdot, not its twist: on this vehicle the two differ.
+        assert not np.allclose(s["base_twist"], V0, atol=1e-6)
         close(s["locked_velocity"], V0 + vehicle.mechanical_connection(Q0) @ qd0, 1e-12)
         v_b = s["locked_velocity"] - floating.mechanical_connection(Q0) @ qd0
         close(s["base_twist"], v_b, 1e-12)
@@ -364,31 +365,47 @@ def test_m1_loop_follows_the_orbital_robot(fixed, free):
     assert 0.4 < half_q / err_q < 0.6 and 0.4 < half_g / err_g < 0.6
 
 
-def m2_momentum_drift(m2, vehicle, dt, duration=0.2):
+def m2_loop(m2, vehicle, free, dt, duration=0.2):
+    """M2 on a 600 kg vehicle plant and the free-floating orbital robot alone, each integrated
+    with the same explicit scheme at ``dt``: the largest relative drift of the momentum map
+    read from the measured vehicle, and the largest joint and vehicle-pose errors against the
+    orbital robot."""
     q, qd, g, v = Q0.copy(), np.zeros(7), np.eye(4), V0.copy()
+    fq, fqd, fg, fv = Q0.copy(), np.zeros(7), np.eye(4), V0.copy()
     m2.reset(q, qd, base_pose=g, base_twist=v)
-    moms = []
+    moms, err_q, err_g = [], 0.0, 0.0
     for _ in range(round(duration / dt)):
+        err_q = max(err_q, np.max(np.abs(q - fq)))
+        err_g = max(err_g, np.max(np.abs(g - fg)))
         tau, wrench = m2.step(q, qd, obsw(q, qd), dt=dt, vehicle_pose=g, vehicle_twist=v)
         moms.append(m2.momentum)
         acc = vehicle.aba(q, np.concatenate([v, qd]), np.concatenate([wrench, tau]), base_pose=g)
-        g = g @ exp_se3(dt * v)
-        v = v + dt * acc[:6]
-        qd = qd + dt * acc[6:]
-        q = q + dt * qd
+        facc = free.aba(fq, np.concatenate([fv, fqd]), np.concatenate([np.zeros(6), obsw(fq, fqd)]))
+        g, fg = g @ exp_se3(dt * v), fg @ exp_se3(dt * fv)
+        v, fv = v + dt * acc[:6], fv + dt * facc[:6]
+        qd, fqd = qd + dt * acc[6:], fqd + dt * facc[6:]
+        q, fq = q + dt * qd, fq + dt * fqd
     moms = np.array(moms)
     assert np.max(np.abs(q - Q0)) > 0.05  # the arm moved
-    return np.max(np.abs(moms - moms[0])) / np.max(np.abs(moms[0]))
+    drift = np.max(np.abs(moms - moms[0])) / np.max(np.abs(moms[0]))
+    return drift, err_q, err_g
 
 
-def test_m2_general_map_moves_the_vehicle_as_the_spacecraft(floating, vehicle):
-    """M2 on a 600 kg vehicle plant: the orbital momentum map read from the measured vehicle
-    stays put up to the zero-order hold of the command, which is first order in dt."""
+def test_m2_general_map_moves_the_vehicle_as_the_spacecraft(floating, vehicle, free):
+    """M2 on a 600 kg vehicle plant (the orbital robot's spacecraft is 105 kg): the general
+    map gives the vehicle-manipulator the orbital robot's accelerations, so integrated by the
+    same explicit scheme the vehicle and the arm move as the free-floating orbital robot to
+    rounding (measured 7.5e-16 for q, 1.7e-17 for the pose). The momentum map read from the
+    measured vehicle drifts with the scheme's own error, first order in dt: it halves with the
+    period (measured 1.03e-2 and 5.1e-3)."""
     m2 = orbhls.M2(floating, vehicle, TOOL)
-    coarse = m2_momentum_drift(m2, vehicle, 1e-3)
-    fine = m2_momentum_drift(m2, vehicle, 5e-4)
-    assert coarse < 2e-2, coarse
-    assert 0.4 < fine / coarse < 0.6, (coarse, fine)
+    coarse = m2_loop(m2, vehicle, free, 1e-3)
+    fine = m2_loop(m2, vehicle, free, 5e-4)
+    print(f"dt: drift, q, pose {coarse}; dt/2: {fine}")
+    for _, err_q, err_g in (coarse, fine):
+        assert err_q < 1e-14 and err_g < 1e-14, (err_q, err_g)
+    assert coarse[0] < 2e-2, coarse
+    assert 0.4 < fine[0] / coarse[0] < 0.6, (coarse, fine)
 
 
 def test_hls_objects_are_usable_from_threads(floating, fixed):

@@ -45,19 +45,25 @@ proptest! {
         let (q, v, _, base) = state(&model, seed);
         crba(&model, &mut data, &q).unwrap();
         let m = data.m.clone();
-        assert_close("symmetry", &rows(&m), &rows(&m.transpose()), 0.0);
         let mut l = m.clone();
         prop_assert!(cholesky_in_place(&mut l, "M").is_ok(), "M not positive definite");
         let nv = model.nv();
         rnea(&model, &mut data, &base, &q, &v, &vec![0.0; nv]).unwrap();
         let bias = data.tau.clone();
+        // The mass matrix by RNEA's columns, an independent path: CRBA fills one triangle and
+        // mirrors it, so its symmetry is checked here, on RNEA's, and both triangles of
+        // CRBA's against RNEA's.
+        let mut h = nalgebra::DMatrix::zeros(nv, nv);
         for j in 0..nv {
             let mut e = vec![0.0; nv];
             e[j] = 1.0;
             rnea(&model, &mut data, &base, &q, &v, &e).unwrap();
-            let col: Vec<f64> = (0..nv).map(|i| data.tau[i] - bias[i]).collect();
-            assert_close("M column", &col, m.column(j).as_slice(), 1e-10);
+            for i in 0..nv {
+                h[(i, j)] = data.tau[i] - bias[i];
+            }
         }
+        assert_close("RNEA's mass matrix is symmetric", &rows(&h), &rows(&h.transpose()), 1e-10);
+        assert_close("M = RNEA's", &rows(&m), &rows(&h), 1e-10);
     }
 
     #[test]

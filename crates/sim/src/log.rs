@@ -1,45 +1,80 @@
-//! MCAP logs of a run: JSON messages with JSON-schema schemas (viewable in Foxglove), one
-//! message per channel per control period, stamped with the simulated time
-//! (`log_time = publish_time = t` in ns). Chunks are uncompressed.
+//! MCAP logs of a run, written through the Foxglove SDK: protobuf messages with their
+//! schemas (file descriptor sets the SDK generates), in zstd-compressed chunks, one message
+//! per channel per control period, stamped with the simulated time (`log_time =
+//! publish_time = t` in ns). Every orbhls message also carries `t` (s).
 //!
-//! Channels: `/orbital_state` (the HLS's `g_b, V_b, μ, 𝒥, q, q̇`), `/reference_state`,
-//! `/obsw_command`, `/facility_command`, `/measurement`, `/contact` (true wrench at the tool
-//! and status, of the facility and of the reference), `/plant_state` (the facility's true
-//! joints and vehicle, and the momentum map measured on it), `/tf`
-//! (`foxglove.FrameTransforms`: the HLS's spacecraft and arm under `hls/`, the reference under
-//! `reference/`, the facility under `facility/`, all from the frame `world`) and
-//! `/contact/power` (the energy balance of the HLS run and of the reference: the power of the
-//! external wrench, its work so far, the kinetic energy of the orbital robot, the work of the
-//! OBSW's actuation and the energy created, see [`crate::energy::EnergyBalance`]).
+//! The control loop only copies each period's values; a thread of the log's own encodes,
+//! compresses and writes them, in order (the same run gives the same bytes), behind a
+//! bounded queue (a loop faster than the disk waits for it rather than queueing without
+//! bound). Its errors come back from the next [`McapLog::write_step`], from
+//! [`McapLog::write_fault`] or from [`McapLog::finish`].
 //!
-//! The modalities with a passivity observer (M1, M3) add `/hls/passivity` (schema
-//! `orbhls.Passivity`: the observed energy, the kinetic energy, the port work and the
-//! controller's damping and dissipation of every period).
+//! Channels, their schemas and their fields (SI units: m, rad, s, N, N m, J, W; twists
+//! `[v; ω]` linear first, wrenches `[f; n]` force first, quaternions `(x, y, z, w)`):
+//!
+//! - `/orbital_state` and `/reference_state` (`orbhls.OrbitalState`): the HLS's and the
+//!   reference's spacecraft pose `g_b` (position, orientation), body twist `v_b`, locked
+//!   velocity `mu`, momentum map `momentum_map` (inertial frame), joints `q`, `qd`
+//!   (docs/method.md);
+//! - `/obsw_command` (`orbhls.ObswCommand`): the OBSW's `tau_hat` and `f_b_hat`;
+//! - `/facility_command` (`orbhls.FacilityCommand`): the HLS's facility command `tau`,
+//!   `vehicle_wrench`, `vehicle_pose`, `vehicle_twist`;
+//! - `/measurement` (`orbhls.Measurement`): the measurements given to the HLS, `q`, `qd`,
+//!   the F/T wrench `f_e` and, on a vehicle facility, `vehicle` (`pose`, `twist`);
+//! - `/contact` (`orbhls.Contact`): of the facility and of the reference, the true wrench at
+//!   the tool `wrench` and the status `active`, `touching`, `pushing`, `depth`,
+//!   `normal_force`;
+//! - `/plant_state` (`orbhls.PlantState`): the facility's true joints `q`, `qd`, its
+//!   `vehicle` and the momentum map measured on it, `momentum_map` (vehicle facilities;
+//!   empty otherwise);
+//! - `/tf` (`foxglove.FrameTransforms`): the HLS's spacecraft and arm under `hls/`, the
+//!   reference under `reference/`, the facility under `facility/`, all from the frame
+//!   `world`;
+//! - `/contact/power` (`orbhls.ContactPower`): the energy balance of the HLS run and of the
+//!   reference (`hls`, `reference`): the power of the external wrench `power`, its work so
+//!   far `energy_exchanged`, the kinetic energy of the orbital robot `kinetic_energy`, the
+//!   work of the OBSW's actuation `actuation_work` and the energy created `energy_created`,
+//!   see [`crate::energy::EnergyBalance`].
+//!
+//! The modalities with a passivity observer (M1, M3) add [`PASSIVITY_TOPIC`]
+//! (`/hls/passivity`, schema `orbhls.Passivity`: the observed energy `observed`, the kinetic
+//! energy, the port work `port_work` and the controller's `damping`, `dissipation`,
+//! `dissipated`, and for M3 `port_observed`, `port_damping`, `port_dissipated`, every
+//! period).
 //!
 //! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
-//! `orbhls.LinkPeriod`: the cycle, whether it was missed, the reading's arrival interval and
-//! the time to its answer, µs), one message per period.
+//! `orbhls.LinkPeriod`: the cycle `seq`, whether it was `missed`, the reading's arrival
+//! interval `interval_us` and the time to its answer `answer_us`, µs), one message per
+//! period.
 //!
 //! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
-//! `orbhls.SafetyFault`: `t`, `quantity`, `index`, `value`, `limit`, `message`) with one
-//! message per fault, stamped with the period in which it was detected.
+//! `orbhls.SafetyFault`: `t`, `quantity`, `index` (absent where none), `value`, `limit`,
+//! `message`) with one message per fault, stamped with the period in which it was detected,
+//! and the same fault in a sentence on [`LOG_TOPIC`] (`/log`, `foxglove.Log`, level
+//! `ERROR`, name `safety`), which the Foxglove app's Log panel lists.
 
 mod messages;
-mod schemas;
 mod tf;
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
+use std::sync::mpsc::{self, Receiver, SyncSender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
 
-use mcap::records::MessageHeader;
-use mcap::{WriteOptions, Writer};
-use serde::Serialize;
+use foxglove::messages::{log::Level, FrameTransforms, Log, Timestamp};
+use foxglove::{Channel, Context, McapCompression, McapWriteOptions, McapWriterHandle};
 
 use crate::error::{Result, SimError};
 use crate::metrics::FaultRecord;
 pub use messages::StepRecord;
+use messages::{
+    Contact, ContactPower, FacilityCommand, LinkPeriod, Measurement, ObswCommand, Orbhls,
+    OrbitalState, Passivity, PlantState, SafetyFault,
+};
+use tf::Frames;
 pub use tf::TransformTree;
 
 /// The channels, in the order of [`TOPICS`].
@@ -58,23 +93,211 @@ pub const TOPICS: [&str; 9] = [
 /// The channel of the passivity observer (M1, M3).
 pub const PASSIVITY_TOPIC: &str = "/hls/passivity";
 
-/// The channel of the safety supervisor's faults (created at the first fault).
+/// The channel of the safety supervisor's faults (in the file from the first fault on).
 pub const FAULT_TOPIC: &str = "/safety/fault";
+
+/// The channel of the faults in a sentence, `foxglove.Log` (in the file from the first
+/// fault on).
+pub const LOG_TOPIC: &str = "/log";
 
 /// The topic of the arm link's timing, per period (a run over the link).
 pub const LINK_TOPIC: &str = "/link/arm";
 
+/// The zstd level of the chunks: level 1 compresses Scenario 1's log 5 % less than level 3
+/// in two thirds of the time, and the log's thread is the slower of the two.
+const ZSTD_LEVEL: u32 = 1;
+
+/// zstd's own worker threads: a chunk is compressed in jobs of 2 MiB (at level 1) while the
+/// log's thread encodes the next messages. The bytes do not depend on their number (one or
+/// more), so a log is the same on every machine.
+const ZSTD_THREADS: u32 = 2;
+
+/// Chunks of 8 MiB (uncompressed): four zstd jobs each.
+const CHUNK_SIZE: u64 = 8 << 20;
+
+/// Periods queued for the log's thread at most.
+const QUEUE: usize = 256;
+
+/// The first error of the log's thread, kept for the control loop: the SDK's channels do
+/// not return the errors of their sinks.
+type Latch = Arc<Mutex<Option<SimError>>>;
+
+fn latch(l: &Latch, e: SimError) {
+    if let Ok(mut g) = l.lock() {
+        g.get_or_insert(e);
+    }
+}
+
+fn take(l: &Latch) -> Option<SimError> {
+    l.lock().ok().and_then(|mut g| g.take())
+}
+
+/// The log's file, which latches its first error.
+struct LatchedFile {
+    inner: BufWriter<File>,
+    path: String,
+    error: Latch,
+}
+
+impl LatchedFile {
+    fn latch<T>(&self, r: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &r {
+            latch(&self.error, output_error(&self.path, e));
+        }
+        r
+    }
+}
+
+impl Write for LatchedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.latch(r)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.inner.flush();
+        self.latch(r)
+    }
+}
+
+impl Seek for LatchedFile {
+    fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        let r = self.inner.seek(pos);
+        self.latch(r)
+    }
+}
+
+/// The channels of the log, on the log's own context.
+struct Channels {
+    orbital_state: Channel<Orbhls<OrbitalState>>,
+    reference_state: Channel<Orbhls<OrbitalState>>,
+    obsw_command: Channel<Orbhls<ObswCommand>>,
+    facility_command: Channel<Orbhls<FacilityCommand>>,
+    measurement: Channel<Orbhls<Measurement>>,
+    contact: Channel<Orbhls<Contact>>,
+    plant_state: Channel<Orbhls<PlantState>>,
+    tf: Channel<FrameTransforms>,
+    power: Channel<Orbhls<ContactPower>>,
+    passivity: Channel<Orbhls<Passivity>>,
+    link: Channel<Orbhls<LinkPeriod>>,
+    fault: Channel<Orbhls<SafetyFault>>,
+    log: Channel<Log>,
+}
+
+impl Channels {
+    /// Every channel: the SDK writes a channel into the file at its first message, so that
+    /// those without one (the passivity observer's in M2, the link's, the faults') are not
+    /// in the file.
+    fn new(ctx: &Arc<Context>) -> Self {
+        Self {
+            orbital_state: ctx.channel_builder(TOPICS[0]).build(),
+            reference_state: ctx.channel_builder(TOPICS[1]).build(),
+            obsw_command: ctx.channel_builder(TOPICS[2]).build(),
+            facility_command: ctx.channel_builder(TOPICS[3]).build(),
+            measurement: ctx.channel_builder(TOPICS[4]).build(),
+            contact: ctx.channel_builder(TOPICS[5]).build(),
+            plant_state: ctx.channel_builder(TOPICS[6]).build(),
+            tf: ctx.channel_builder(TOPICS[7]).build(),
+            power: ctx.channel_builder(TOPICS[8]).build(),
+            passivity: ctx.channel_builder(PASSIVITY_TOPIC).build(),
+            link: ctx.channel_builder(LINK_TOPIC).build(),
+            fault: ctx.channel_builder(FAULT_TOPIC).build(),
+            log: ctx.channel_builder(LOG_TOPIC).build(),
+        }
+    }
+}
+
+/// One period's messages, copied from its record.
+struct Period {
+    t_ns: u64,
+    state: Orbhls<OrbitalState>,
+    reference: Orbhls<OrbitalState>,
+    obsw: Orbhls<ObswCommand>,
+    facility: Orbhls<FacilityCommand>,
+    measurement: Orbhls<Measurement>,
+    contact: Orbhls<Contact>,
+    plant: Orbhls<PlantState>,
+    passivity: Option<Orbhls<Passivity>>,
+    link: Option<Orbhls<LinkPeriod>>,
+    power: Orbhls<ContactPower>,
+    frames: Frames,
+}
+
+/// What the log's thread is given.
+enum Packet {
+    Period(Box<Period>),
+    /// A fault, its sentence and the time stamp; answered once the file is flushed.
+    Fault(Orbhls<SafetyFault>, Log, u64, SyncSender<()>),
+}
+
+/// The log's thread: writes every packet in order, then closes the file.
+struct LogThread {
+    _ctx: Arc<Context>,
+    writer: McapWriterHandle<LatchedFile>,
+    channels: Channels,
+    tf: TransformTree,
+    path: String,
+    error: Latch,
+}
+
+impl LogThread {
+    fn period(&mut self, p: &Period) -> Result<()> {
+        let (c, t) = (&self.channels, p.t_ns);
+        c.orbital_state.log_with_time(&p.state, t);
+        c.reference_state.log_with_time(&p.reference, t);
+        c.obsw_command.log_with_time(&p.obsw, t);
+        c.facility_command.log_with_time(&p.facility, t);
+        c.measurement.log_with_time(&p.measurement, t);
+        c.contact.log_with_time(&p.contact, t);
+        c.plant_state.log_with_time(&p.plant, t);
+        if let Some(m) = &p.passivity {
+            c.passivity.log_with_time(m, t);
+        }
+        if let Some(m) = &p.link {
+            c.link.log_with_time(m, t);
+        }
+        self.tf.update(&p.frames)?;
+        c.tf.log_with_time(self.tf.message(t), t);
+        c.power.log_with_time(&p.power, t);
+        Ok(())
+    }
+
+    fn serve(mut self, rx: Receiver<Packet>) -> Result<()> {
+        for packet in rx {
+            match packet {
+                Packet::Period(p) => {
+                    if let Err(e) = self.period(&p) {
+                        latch(&self.error, e);
+                    }
+                }
+                Packet::Fault(fault, line, t, done) => {
+                    self.channels.fault.log_with_time(&fault, t);
+                    self.channels.log.log_with_time(&line, t);
+                    if let Err(e) = self.writer.flush() {
+                        latch(&self.error, output_error(&self.path, e));
+                    }
+                    let _ = done.send(());
+                }
+            }
+            if self.error.lock().map_or(true, |g| g.is_some()) {
+                // Stop at the first error: the control loop reports it.
+                break;
+            }
+        }
+        let mut file = self
+            .writer
+            .close()
+            .map_err(|e| output_error(&self.path, e))?;
+        file.flush().map_err(|e| output_error(&self.path, e))
+    }
+}
+
 /// An open MCAP log.
 pub struct McapLog {
-    writer: Writer<BufWriter<File>>,
+    tx: Option<SyncSender<Packet>>,
+    thread: Option<JoinHandle<Result<()>>>,
+    error: Latch,
     path: String,
-    channels: [u16; 9],
-    sequence: u32,
-    buf: Vec<u8>,
-    tf: TransformTree,
-    fault_channel: Option<u16>,
-    passivity_channel: Option<u16>,
-    link_channel: Option<u16>,
 }
 
 fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
@@ -84,8 +307,15 @@ fn output_error(path: &str, e: impl std::fmt::Display) -> SimError {
     }
 }
 
+fn timestamp(t_ns: u64) -> Option<Timestamp> {
+    u32::try_from(t_ns / 1_000_000_000)
+        .ok()
+        .and_then(|sec| Timestamp::new_checked(sec, (t_ns % 1_000_000_000) as u32))
+}
+
 impl McapLog {
-    /// Creates the log at `path` with its schemas and channels; `tf` names the frames.
+    /// Creates the log at `path` with its channels and starts its thread; `tf` names the
+    /// frames.
     pub fn create(
         path: &Path,
         tf: TransformTree,
@@ -93,169 +323,135 @@ impl McapLog {
     ) -> Result<Self> {
         let p = path.display().to_string();
         let file = File::create(path).map_err(|e| output_error(&p, e))?;
-        let options = WriteOptions::new().compression(None).profile("");
-        let mut writer = options
-            .create(BufWriter::new(file))
+        let error = Latch::default();
+        let file = LatchedFile {
+            inner: BufWriter::new(file),
+            path: p.clone(),
+            error: error.clone(),
+        };
+        // A context of its own: runs in parallel threads write to their own files.
+        let ctx = Context::new();
+        let options = McapWriteOptions::new()
+            .compression(Some(McapCompression::Zstd))
+            .compression_level(ZSTD_LEVEL)
+            .compression_threads(ZSTD_THREADS)
+            .chunk_size(Some(CHUNK_SIZE))
+            .profile("");
+        let writer = ctx
+            .mcap_writer_with_options(options)
+            .create(file)
             .map_err(|e| output_error(&p, e))?;
-        let mut channels = [0u16; 9];
-        for (i, topic) in TOPICS.iter().enumerate() {
-            let (name, schema) = schemas::for_topic(topic);
-            let data = serde_json::to_vec(&schema).map_err(|e| output_error(&p, e))?;
-            let sid = writer
-                .add_schema(name, "jsonschema", &data)
-                .map_err(|e| output_error(&p, e))?;
-            channels[i] = writer
-                .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(|e| output_error(&p, e))?;
-        }
+        let channels = Channels::new(&ctx);
         writer
-            .write_metadata(&mcap::records::Metadata {
-                name: "orbhls".into(),
-                metadata: metadata.clone(),
-            })
+            .write_metadata("orbhls", metadata.clone())
+            .map_err(|e| output_error(&p, e))?;
+        if let Some(e) = take(&error) {
+            return Err(e);
+        }
+        let state = LogThread {
+            _ctx: ctx,
+            writer,
+            channels,
+            tf,
+            path: p.clone(),
+            error: error.clone(),
+        };
+        let (tx, rx) = mpsc::sync_channel(QUEUE);
+        let thread = std::thread::Builder::new()
+            .name("orbhls-log".into())
+            .spawn(move || state.serve(rx))
             .map_err(|e| output_error(&p, e))?;
         Ok(Self {
-            writer,
+            tx: Some(tx),
+            thread: Some(thread),
+            error,
             path: p,
-            channels,
-            sequence: 0,
-            buf: Vec::with_capacity(16 * 1024),
-            tf,
-            fault_channel: None,
-            passivity_channel: None,
-            link_channel: None,
         })
     }
 
-    fn write<T: Serialize>(&mut self, channel: usize, t_ns: u64, msg: &T) -> Result<()> {
-        self.write_on(self.channels[channel], t_ns, msg)
+    /// Sends a packet; the thread's error if it has stopped.
+    fn send(&mut self, packet: Packet) -> Result<()> {
+        if let Some(e) = take(&self.error) {
+            return Err(e);
+        }
+        let sent = self.tx.as_ref().map(|tx| tx.send(packet).is_ok());
+        if sent == Some(true) {
+            return Ok(());
+        }
+        // The thread has stopped: its own error, or the latched one.
+        Err(match self.join() {
+            Err(e) => e,
+            Ok(()) => take(&self.error)
+                .unwrap_or_else(|| output_error(&self.path, "the log is already closed")),
+        })
     }
 
-    fn write_on<T: Serialize>(&mut self, channel_id: u16, t_ns: u64, msg: &T) -> Result<()> {
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg).map_err(|e| output_error(&self.path, e))?;
-        let header = MessageHeader {
-            channel_id,
-            sequence: self.sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
-        };
-        self.writer
-            .write_to_known_channel(&header, &self.buf)
-            .map_err(|e| output_error(&self.path, e))
+    /// Closes the queue and waits for the thread.
+    fn join(&mut self) -> Result<()> {
+        self.tx = None;
+        match self.thread.take().map(JoinHandle::join) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(output_error(&self.path, "the log's thread panicked")),
+            None => Ok(()),
+        }
     }
 
     /// Writes one message on every channel for the period starting at `t`.
     pub fn write_step(&mut self, r: &StepRecord) -> Result<()> {
-        let t_ns = (r.t * 1e9).round() as u64;
-        self.write(0, t_ns, &messages::state(r.t, r.hls))?;
-        self.write(1, t_ns, &messages::state(r.t, r.reference))?;
-        self.write(2, t_ns, &messages::obsw(r.t, r.obsw))?;
-        self.write(3, t_ns, &messages::facility(r.t, r.facility))?;
-        self.write(4, t_ns, &messages::measurement(r.t, r.measurement))?;
-        self.write(5, t_ns, &messages::contact(r))?;
-        self.write(6, t_ns, &messages::plant(r))?;
-        if let Some(p) = &r.passivity {
-            let c = self.passivity_channel()?;
-            self.write_on(c, t_ns, &messages::passivity(r.t, p))?;
-        }
-        if let Some(l) = &r.link {
-            let c = self.added_channel(LINK_TOPIC)?;
-            self.write_on(c, t_ns, &messages::link(r.t, l))?;
-        }
-        self.tf.update(r)?;
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, &self.tf.message(t_ns))
-            .map_err(|e| output_error(&self.path, e))?;
-        let header = MessageHeader {
-            channel_id: self.channels[7],
-            sequence: self.sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
+        let period = Period {
+            t_ns: (r.t * 1e9).round() as u64,
+            state: messages::state(r.t, r.hls),
+            reference: messages::state(r.t, r.reference),
+            obsw: messages::obsw(r.t, r.obsw),
+            facility: messages::facility(r.t, r.facility),
+            measurement: messages::measurement(r.t, r.measurement),
+            contact: messages::contact(r),
+            plant: messages::plant(r),
+            passivity: r.passivity.as_ref().map(|p| messages::passivity(r.t, p)),
+            link: r.link.as_ref().map(|l| messages::link(r.t, l)),
+            power: messages::power(r),
+            frames: Frames::of(r),
         };
-        self.writer
-            .write_to_known_channel(&header, &self.buf)
-            .map_err(|e| output_error(&self.path, e))?;
-        self.write(8, t_ns, &messages::power(r))?;
-        self.sequence = self.sequence.wrapping_add(1);
-        Ok(())
+        self.send(Packet::Period(Box::new(period)))
     }
 
-    /// The passivity channel, added at its first message.
-    fn passivity_channel(&mut self) -> Result<u16> {
-        if let Some(c) = self.passivity_channel {
-            return Ok(c);
-        }
-        let c = self.add_channel(PASSIVITY_TOPIC)?;
-        self.passivity_channel = Some(c);
-        Ok(c)
-    }
-
-    /// The link channel, added at its first message.
-    fn added_channel(&mut self, topic: &'static str) -> Result<u16> {
-        if let Some(c) = self.link_channel {
-            return Ok(c);
-        }
-        let c = self.add_channel(topic)?;
-        self.link_channel = Some(c);
-        Ok(c)
-    }
-
-    /// Adds the schema and the channel of `topic`.
-    fn add_channel(&mut self, topic: &'static str) -> Result<u16> {
-        let (name, schema) = schemas::for_topic(topic);
-        let data = serde_json::to_vec(&schema).map_err(|e| output_error(&self.path, e))?;
-        let sid = self
-            .writer
-            .add_schema(name, "jsonschema", &data)
-            .map_err(|e| output_error(&self.path, e))?;
-        let c = self
-            .writer
-            .add_channel(sid, topic, "json", &BTreeMap::new())
-            .map_err(|e| output_error(&self.path, e))?;
-        Ok(c)
-    }
-
-    /// Writes a fault of the safety supervisor on [`FAULT_TOPIC`], and flushes the file so
-    /// that everything up to the fault is on disk.
+    /// Writes a fault of the safety supervisor on [`FAULT_TOPIC`] and on [`LOG_TOPIC`], and
+    /// flushes the file so that everything up to the fault is on disk.
     pub fn write_fault(&mut self, f: &FaultRecord) -> Result<()> {
-        let channel = match self.fault_channel {
-            Some(c) => c,
-            None => {
-                let data = serde_json::to_vec(&schemas::fault())
-                    .map_err(|e| output_error(&self.path, e))?;
-                let sid = self
-                    .writer
-                    .add_schema("orbhls.SafetyFault", "jsonschema", &data)
-                    .map_err(|e| output_error(&self.path, e))?;
-                let c = self
-                    .writer
-                    .add_channel(sid, FAULT_TOPIC, "json", &BTreeMap::new())
-                    .map_err(|e| output_error(&self.path, e))?;
-                self.fault_channel = Some(c);
-                c
-            }
-        };
         let t_ns = (f.t * 1e9).round() as u64;
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, f).map_err(|e| output_error(&self.path, e))?;
-        let header = MessageHeader {
-            channel_id: channel,
-            sequence: self.sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
+        let line = Log {
+            timestamp: timestamp(t_ns),
+            level: Level::Error as i32,
+            message: f.message.clone(),
+            name: "safety".into(),
+            file: String::new(),
+            line: 0,
         };
-        self.writer
-            .write_to_known_channel(&header, &self.buf)
-            .map_err(|e| output_error(&self.path, e))?;
-        self.writer.flush().map_err(|e| output_error(&self.path, e))
+        let (done, flushed) = mpsc::sync_channel(1);
+        self.send(Packet::Fault(messages::fault(f), line, t_ns, done))?;
+        if flushed.recv().is_err() {
+            // The thread stopped before the flush: its error.
+            self.join()?;
+        }
+        match take(&self.error) {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
     }
 
     /// Writes the summary section and closes the file.
     pub fn finish(mut self) -> Result<()> {
-        self.writer
-            .finish()
-            .map(|_| ())
-            .map_err(|e| output_error(&self.path, e))
+        let joined = self.join();
+        match take(&self.error) {
+            Some(e) => Err(e),
+            None => joined,
+        }
+    }
+}
+
+impl Drop for McapLog {
+    /// A log dropped unfinished is still closed, so that what was written reads back.
+    fn drop(&mut self) {
+        let _ = self.join();
     }
 }

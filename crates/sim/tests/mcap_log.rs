@@ -1,18 +1,62 @@
 //! An MCAP log from a run reads back with the mcap crate: every channel present, one message
-//! per channel per control period stamped with the simulated time, JSON messages matching
-//! their JSON-schema schemas' required keys, and a summary section with the counts.
+//! per channel per control period stamped with the simulated time, every message decoded
+//! with the protobuf schema of its channel, the values equal to the run's own records, and a
+//! summary section with the counts; the chunks are zstd-compressed.
 
 mod common;
+#[path = "common/log.rs"]
+mod log_reader;
 
 use std::collections::BTreeMap;
 
 use common::{scenario_path, temp_path};
+use log_reader::{decode_log, field, flag, list, num, nums, text, Decoded};
 use orbhls_core::hls::Method;
+use orbhls_core::{Force, Motion};
 use orbhls_sim::log::{PASSIVITY_TOPIC, TOPICS};
-use orbhls_sim::run::{run, RunOptions};
+use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario;
 
-fn log_of(name: &str, method: Method, steps: usize) -> Vec<u8> {
+/// What the run itself gives for one period, copied from its records.
+#[derive(Clone, Debug)]
+struct Period {
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    g_b: [f64; 3],
+    v_b: Vec<f64>,
+    momentum: Vec<f64>,
+    ref_q: Vec<f64>,
+    tau_hat: Vec<f64>,
+    f_b_hat: Vec<f64>,
+    tau: Vec<f64>,
+    given_q: Vec<f64>,
+    f_e: Vec<f64>,
+    vehicle: Option<[f64; 3]>,
+    wrench: Vec<f64>,
+    touching: bool,
+    ref_wrench: Vec<f64>,
+    plant_q: Vec<f64>,
+    power: f64,
+    ref_kinetic: f64,
+    observed: Option<f64>,
+    damping: Option<f64>,
+}
+
+fn f6(f: &Force) -> Vec<f64> {
+    vec![f.lin.x, f.lin.y, f.lin.z, f.ang.x, f.ang.y, f.ang.z]
+}
+
+fn m6(m: &Motion) -> Vec<f64> {
+    vec![m.lin.x, m.lin.y, m.lin.z, m.ang.x, m.ang.y, m.ang.z]
+}
+
+struct Logged {
+    bytes: Vec<u8>,
+    periods: Vec<Period>,
+}
+
+fn log_of(name: &str, method: Method, steps: usize) -> Logged {
     let path = scenario_path(name);
     let mut config = scenario::load(&path).unwrap().config;
     config.duration = steps as f64 * config.dt;
@@ -23,76 +67,175 @@ fn log_of(name: &str, method: Method, steps: usize) -> Vec<u8> {
         mcap: Some(out.clone()),
         ..RunOptions::default()
     };
-    let summary = run(&s, &opts).unwrap();
+    let mut periods = Vec::new();
+    let summary = Runner::new(&s, &opts)
+        .unwrap()
+        .run_with(
+            |_| {},
+            |r| {
+                periods.push(Period {
+                    t: r.t,
+                    q: r.hls.q.as_slice().to_vec(),
+                    qd: r.hls.qd.as_slice().to_vec(),
+                    g_b: [r.hls.g_b.trans.x, r.hls.g_b.trans.y, r.hls.g_b.trans.z],
+                    v_b: m6(&r.hls.v_b),
+                    momentum: f6(&r.hls.momentum_map),
+                    ref_q: r.reference.q.as_slice().to_vec(),
+                    tau_hat: r.obsw.tau_hat.clone(),
+                    f_b_hat: f6(&r.obsw.f_b_hat),
+                    tau: r.facility.tau.clone(),
+                    given_q: r.measurement.q.clone(),
+                    f_e: f6(&r.measurement.f_e),
+                    vehicle: r
+                        .measurement
+                        .vehicle
+                        .map(|v| [v.pose.trans.x, v.pose.trans.y, v.pose.trans.z]),
+                    wrench: f6(&r.contact.0),
+                    touching: r.contact.1.touching,
+                    ref_wrench: f6(&r.ref_contact.0),
+                    plant_q: r.plant_q.to_vec(),
+                    power: r.energy.0.power,
+                    ref_kinetic: r.energy.1.kinetic,
+                    observed: r.passivity.map(|p| p.observed),
+                    damping: r.passivity.map(|p| p.damping),
+                });
+            },
+        )
+        .unwrap();
     assert_eq!(summary.steps, steps);
     let bytes = std::fs::read(&out).unwrap();
     std::fs::remove_file(&out).unwrap();
-    bytes
+    Logged { bytes, periods }
 }
 
-fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
-    let mut per_topic: BTreeMap<String, Vec<u64>> = BTreeMap::new();
-    for m in mcap::MessageStream::new(bytes).unwrap() {
-        let m = m.unwrap();
-        assert_eq!(m.log_time, m.publish_time);
-        assert_eq!(m.channel.message_encoding, "json");
-        let schema = m
-            .channel
-            .schema
-            .as_ref()
-            .expect("every channel has a schema");
-        assert_eq!(schema.encoding, "jsonschema");
-        let schema: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
-        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-        for key in schema["required"].as_array().unwrap() {
-            let key = key.as_str().unwrap();
-            assert!(
-                msg.get(key).is_some(),
-                "{}: missing `{key}`",
-                m.channel.topic
-            );
+/// The schema of every channel.
+fn schema_of(topic: &str) -> &'static str {
+    match topic {
+        "/orbital_state" | "/reference_state" => "orbhls.OrbitalState",
+        "/obsw_command" => "orbhls.ObswCommand",
+        "/facility_command" => "orbhls.FacilityCommand",
+        "/measurement" => "orbhls.Measurement",
+        "/contact" => "orbhls.Contact",
+        "/plant_state" => "orbhls.PlantState",
+        "/tf" => "foxglove.FrameTransforms",
+        "/contact/power" => "orbhls.ContactPower",
+        "/hls/passivity" => "orbhls.Passivity",
+        other => panic!("unexpected channel {other}"),
+    }
+}
+
+/// Checks one message against the run's record of its period.
+fn check_message(d: &Decoded, p: &Period) {
+    let m = &d.msg;
+    if d.topic != "/tf" {
+        assert_eq!(num(m, "t"), p.t, "{}", d.topic);
+    }
+    match d.topic.as_str() {
+        "/orbital_state" => {
+            assert_eq!(nums(m, "q"), p.q);
+            assert_eq!(nums(m, "qd"), p.qd);
+            assert_eq!(nums(m, "g_b.position"), p.g_b);
+            let n: f64 = ["x", "y", "z", "w"]
+                .iter()
+                .map(|k| num(m, &format!("g_b.orientation.{k}")).powi(2))
+                .sum();
+            assert!((n - 1.0).abs() < 1e-12, "unit quaternion");
+            assert_eq!(nums(m, "v_b"), p.v_b);
+            assert_eq!(nums(m, "momentum_map"), p.momentum);
+            assert_eq!(nums(m, "mu").len(), 6);
         }
-        if m.channel.topic == PASSIVITY_TOPIC {
-            assert_eq!(schema["title"], "orbhls.Passivity");
-            for k in [
-                "observed",
-                "kinetic_energy",
-                "damping",
-                "dissipated",
-                "port_observed",
-            ] {
-                assert!(msg[k].as_f64().unwrap().is_finite(), "{k}");
+        "/reference_state" => assert_eq!(nums(m, "q"), p.ref_q),
+        "/obsw_command" => {
+            assert_eq!(nums(m, "tau_hat"), p.tau_hat);
+            assert_eq!(nums(m, "f_b_hat"), p.f_b_hat);
+        }
+        "/facility_command" => {
+            assert_eq!(nums(m, "tau"), p.tau);
+            assert_eq!(nums(m, "vehicle_wrench").len(), 6);
+            assert_eq!(nums(m, "vehicle_pose.position").len(), 3);
+        }
+        "/measurement" => {
+            assert_eq!(nums(m, "q"), p.given_q);
+            assert_eq!(nums(m, "f_e"), p.f_e);
+            match p.vehicle {
+                Some(v) => assert_eq!(nums(m, "vehicle.pose.position"), v),
+                None => assert!(field(m, "vehicle").is_none(), "no vehicle"),
             }
         }
-        if m.channel.topic == "/contact/power" {
+        "/contact" => {
+            assert_eq!(nums(m, "facility.wrench"), p.wrench);
+            assert_eq!(flag(m, "facility.touching"), p.touching);
+            assert_eq!(nums(m, "reference.wrench"), p.ref_wrench);
+            assert!(num(m, "facility.depth").is_finite());
+        }
+        "/plant_state" => assert_eq!(nums(m, "q"), p.plant_q),
+        "/contact/power" => {
+            assert_eq!(num(m, "hls.power").to_bits(), p.power.to_bits());
+            assert_eq!(
+                num(m, "reference.kinetic_energy").to_bits(),
+                p.ref_kinetic.to_bits()
+            );
             for side in ["hls", "reference"] {
-                for key in [
-                    "power",
-                    "energy_exchanged",
-                    "kinetic_energy",
-                    "actuation_work",
-                    "energy_created",
-                ] {
-                    assert!(msg[side][key].is_number(), "/contact/power: {side}.{key}");
+                for key in ["energy_exchanged", "actuation_work", "energy_created"] {
+                    num(m, &format!("{side}.{key}"));
                 }
             }
         }
-        if m.channel.topic == "/tf" {
-            assert_eq!(schema["title"], "foxglove.FrameTransforms");
-            let tf = msg["transforms"].as_array().unwrap();
-            assert!(tf.iter().any(|t| t["child_frame_id"] == "hls/spacecraft"));
-            assert!(tf.iter().any(|t| t["child_frame_id"] == "reference/link_7"));
-            let q = &tf[0]["rotation"];
-            let n: f64 = ["x", "y", "z", "w"]
-                .iter()
-                .map(|k| q[k].as_f64().unwrap().powi(2))
-                .sum();
-            assert!((n - 1.0).abs() < 1e-12, "unit quaternion");
+        "/hls/passivity" => {
+            assert_eq!(Some(num(m, "observed")), p.observed);
+            assert_eq!(Some(num(m, "damping")), p.damping);
+            for k in ["kinetic_energy", "dissipated", "port_observed"] {
+                assert!(num(m, k).is_finite(), "{k}");
+            }
         }
+        "/tf" => {
+            let tf = list(m, "transforms");
+            let child = |e: &prost_reflect::DynamicMessage| text(e, "child_frame_id");
+            assert!(tf.iter().any(|e| child(e) == "hls/spacecraft"));
+            assert!(tf.iter().any(|e| child(e) == "reference/link_7"));
+            let root = tf
+                .iter()
+                .find(|e| child(e).starts_with("hls/"))
+                .expect("the HLS's tree");
+            assert_eq!(text(root, "parent_frame_id"), "world");
+            let pos = [
+                num(root, "translation.x"),
+                num(root, "translation.y"),
+                num(root, "translation.z"),
+            ];
+            assert_eq!(pos, p.g_b, "the HLS's spacecraft at its pose");
+            for e in &tf {
+                let n: f64 = ["x", "y", "z", "w"]
+                    .iter()
+                    .map(|k| num(e, &format!("rotation.{k}")).powi(2))
+                    .sum();
+                assert!((n - 1.0).abs() < 1e-12, "unit quaternion");
+                let ts = field(e, "timestamp").map(|v| match v {
+                    prost_reflect::Value::Message(ts) => ts,
+                    other => panic!("{other:?}"),
+                });
+                let ts = ts.expect("a time stamp");
+                // google.protobuf.Timestamp.
+                let sec = ts.get_field_by_name("seconds").unwrap().as_i64().unwrap();
+                let nsec = ts.get_field_by_name("nanos").unwrap().as_i32().unwrap();
+                assert_eq!(sec as u64 * 1_000_000_000 + nsec as u64, d.log_time);
+            }
+        }
+        other => panic!("unexpected channel {other}"),
+    }
+}
+
+fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
+    let decoded = decode_log(&logged.bytes);
+    let mut per_topic: BTreeMap<String, Vec<u64>> = BTreeMap::new();
+    for d in &decoded {
+        assert_eq!(d.schema, schema_of(&d.topic), "{}", d.topic);
+        let k = (d.log_time / dt_ns) as usize;
+        check_message(d, &logged.periods[k]);
         per_topic
-            .entry(m.channel.topic.clone())
+            .entry(d.topic.clone())
             .or_default()
-            .push(m.log_time);
+            .push(d.log_time);
     }
     let topics: Vec<&str> = per_topic.keys().map(|s| s.as_str()).collect();
     // M1 and M3 log their passivity observer as well.
@@ -105,32 +248,28 @@ fn check_log(bytes: &[u8], steps: usize, dt_ns: u64) {
         let want: Vec<u64> = (0..steps as u64).map(|k| k * dt_ns).collect();
         assert_eq!(times, &want, "{topic}: one message per period at t = k dt");
     }
-    let summary = mcap::read::Summary::read(bytes)
+    let summary = mcap::read::Summary::read(&logged.bytes)
         .unwrap()
         .expect("a summary section");
     let stats = summary.stats.expect("statistics");
     assert_eq!(stats.message_count, (steps * (TOPICS.len() + 1)) as u64);
     assert_eq!(stats.channel_count as usize, TOPICS.len() + 1);
+    assert!(!summary.chunk_indexes.is_empty());
+    for c in &summary.chunk_indexes {
+        assert_eq!(c.compression, "zstd", "compressed chunks");
+    }
 }
 
 #[test]
 fn fixed_base_log_reads_back() {
-    check_log(
-        &log_of("scenario1_lwr4.toml", Method::M1, 150),
-        150,
-        1_000_000,
-    );
+    let logged = log_of("scenario1_lwr4.toml", Method::M1, 150);
+    assert_eq!(logged.periods.len(), 150);
+    check_log(&logged, 150, 1_000_000);
 }
 
 #[test]
 fn vehicle_log_reads_back_with_vehicle_fields() {
-    let bytes = log_of("scenario1_vehicle.toml", Method::M3, 120);
-    check_log(&bytes, 120, 1_000_000);
-    let m = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .find(|m| m.channel.topic == "/measurement")
-        .unwrap();
-    let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-    assert!(msg["vehicle"]["pose"]["position"].is_array());
+    let logged = log_of("scenario1_vehicle.toml", Method::M3, 120);
+    assert!(logged.periods.iter().all(|p| p.vehicle.is_some()));
+    check_log(&logged, 120, 1_000_000);
 }

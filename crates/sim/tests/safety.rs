@@ -7,17 +7,20 @@
 //! and summary.
 
 mod common;
+#[path = "common/log.rs"]
+mod log_reader;
 
 use std::collections::BTreeMap;
 use std::process::Command;
 
 use common::{asset, scenario_path, temp_path};
+use log_reader::{decode_log, field, nums, text};
 use orbhls_core::algorithms::{crba, generalized_gravity};
 use orbhls_core::hls::{Compensation, Method};
 use orbhls_core::safety::DEFAULT_DAMPING;
 use orbhls_core::spatial::log_so3;
 use orbhls_core::{Data, Force, Motion, Se3};
-use orbhls_sim::log::{FAULT_TOPIC, TOPICS};
+use orbhls_sim::log::{FAULT_TOPIC, LOG_TOPIC, TOPICS};
 use orbhls_sim::metrics::{FaultRecord, Summary};
 use orbhls_sim::run::{run, RunOptions, Runner};
 use orbhls_sim::scenario::config::{FaultInjection, FaultKind};
@@ -57,28 +60,50 @@ fn run_logged(s: &Scenario, method: Method, tag: &str) -> (Summary, Vec<u8>) {
     (summary, bytes)
 }
 
-/// Messages per topic (log times), and the fault messages, of a finished log.
-fn read_log(bytes: &[u8]) -> (BTreeMap<String, Vec<u64>>, Vec<serde_json::Value>) {
+/// Messages per topic (log times), and the faults, of a finished log: each
+/// `orbhls.SafetyFault` decoded with its schema, and checked against the `foxglove.Log` that
+/// says it in a sentence.
+fn read_log(bytes: &[u8]) -> (BTreeMap<String, Vec<u64>>, Vec<FaultRecord>) {
     let mut per_topic: BTreeMap<String, Vec<u64>> = BTreeMap::new();
     let mut faults = Vec::new();
-    for m in mcap::MessageStream::new(bytes).unwrap() {
-        let m = m.unwrap();
-        if m.channel.topic == FAULT_TOPIC {
-            let schema = m.channel.schema.as_ref().unwrap();
-            assert_eq!(schema.name, "orbhls.SafetyFault");
-            assert_eq!(schema.encoding, "jsonschema");
-            let schema: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
-            let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-            for key in schema["required"].as_array().unwrap() {
-                assert!(msg.get(key.as_str().unwrap()).is_some(), "missing {key}");
-            }
-            faults.push(msg);
+    let mut lines = Vec::new();
+    for d in decode_log(bytes) {
+        if d.topic == FAULT_TOPIC {
+            assert_eq!(d.schema, "orbhls.SafetyFault");
+            let m = &d.msg;
+            // `index` is absent where the fault has none.
+            let index = match m.has_field_by_name("index") {
+                true => field(m, "index")
+                    .and_then(|v| v.as_u64())
+                    .map(|i| i as usize),
+                false => None,
+            };
+            faults.push(FaultRecord {
+                t: log_reader::num(m, "t"),
+                quantity: text(m, "quantity"),
+                index,
+                value: log_reader::num(m, "value"),
+                limit: log_reader::num(m, "limit"),
+                message: text(m, "message"),
+            });
+        }
+        if d.topic == LOG_TOPIC {
+            assert_eq!(d.schema, "foxglove.Log");
+            let level = d.msg.get_field_by_name("level").unwrap().as_enum_number();
+            assert_eq!(level, Some(4), "ERROR");
+            assert_eq!(text(&d.msg, "name"), "safety");
+            lines.push((d.log_time, text(&d.msg, "message")));
         }
         per_topic
-            .entry(m.channel.topic.clone())
+            .entry(d.topic.clone())
             .or_default()
-            .push(m.log_time);
+            .push(d.log_time);
     }
+    let said: Vec<(u64, String)> = faults
+        .iter()
+        .map(|f| ((f.t * 1e9).round() as u64, f.message.clone()))
+        .collect();
+    assert_eq!(lines, said, "every fault in a sentence on /log");
     // Finished: the summary section is there, with the counts.
     let summary = mcap::read::Summary::read(bytes)
         .unwrap()
@@ -90,7 +115,7 @@ fn read_log(bytes: &[u8]) -> (BTreeMap<String, Vec<u64>>, Vec<serde_json::Value>
 }
 
 /// The run stopped in period `k`; the log holds every period up to it and the one fault.
-fn check_faulted_log(bytes: &[u8], k: usize, quantity: &str) -> serde_json::Value {
+fn check_faulted_log(bytes: &[u8], k: usize, quantity: &str) -> FaultRecord {
     let (per_topic, faults) = read_log(bytes);
     for topic in TOPICS {
         let want: Vec<u64> = (0..=k as u64).map(|i| i * 1_000_000).collect();
@@ -101,7 +126,8 @@ fn check_faulted_log(bytes: &[u8], k: usize, quantity: &str) -> serde_json::Valu
     }
     assert_eq!(faults.len(), 1);
     assert_eq!(per_topic[FAULT_TOPIC], vec![k as u64 * 1_000_000]);
-    assert_eq!(faults[0]["quantity"], quantity);
+    assert_eq!(per_topic[LOG_TOPIC], vec![k as u64 * 1_000_000]);
+    assert_eq!(faults[0].quantity, quantity);
     faults[0].clone()
 }
 
@@ -120,18 +146,16 @@ fn nan_in_the_measurement_stops_the_run_and_is_logged() {
     assert!(f.value.is_nan());
     assert!(f.message.contains("not finite"), "{}", f.message);
     let msg = check_faulted_log(&bytes, 100, "q");
-    assert_eq!(msg["index"], 2);
-    assert!(msg["value"].is_null(), "NaN is null in JSON");
+    assert_eq!(msg.index, Some(2));
+    assert!(msg.value.is_nan(), "the offending NaN itself");
     // The facility command logged in the faulted period is the safe one: zero torque (brake).
-    let cmd = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == "/facility_command")
+    let cmd = decode_log(&bytes)
+        .into_iter()
+        .filter(|d| d.topic == "/facility_command")
         .last()
         .unwrap();
-    let cmd: serde_json::Value = serde_json::from_slice(&cmd.data).unwrap();
-    let tau = cmd["tau"].as_array().unwrap();
-    assert!(tau.iter().all(|t| t.as_f64() == Some(0.0)), "{tau:?}");
+    let tau = nums(&cmd.msg, "tau");
+    assert!(!tau.is_empty() && tau.iter().all(|&t| t == 0.0), "{tau:?}");
 }
 
 #[test]
@@ -531,7 +555,7 @@ fn faulted_run_at(
     assert_eq!(run.periods.len(), k + 1);
     let msg = check_faulted_log(&run.bytes, k, quantity);
     assert_eq!(
-        msg,
+        serde_json::to_value(&msg).unwrap(),
         serde_json::to_value(&f).unwrap(),
         "the log's fault is the summary's"
     );
@@ -544,27 +568,12 @@ fn faulted_run_at(
     };
     assert_safe_command(s, p, hold);
     // The log's facility command of the faulted period is the safe one too.
-    let cmd = mcap::MessageStream::new(&run.bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == "/facility_command")
+    let cmd = decode_log(&run.bytes)
+        .into_iter()
+        .filter(|d| d.topic == "/facility_command")
         .last()
         .unwrap();
-    let cmd: serde_json::Value = serde_json::from_slice(&cmd.data).unwrap();
-    let logged: Vec<f64> = cmd["tau"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t.as_f64().unwrap())
-        .collect();
-    // (JSON text to f64 is within an ulp, not exact, in the reader.)
-    for (a, b) in logged.iter().zip(&p.tau) {
-        assert!(
-            (a - b).abs() <= 1e-14 * b.abs().max(1.0),
-            "{logged:?} vs {:?}",
-            p.tau
-        );
-    }
+    assert_eq!(nums(&cmd.msg, "tau"), p.tau, "exactly the command applied");
     (f, run.periods)
 }
 

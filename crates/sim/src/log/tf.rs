@@ -1,51 +1,58 @@
 //! `foxglove.FrameTransforms` of the HLS's orbital robot, the reference and the facility.
 
+use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
 use orbhls_core::algorithms::forward_kinematics;
 use orbhls_core::{Data, Model, Se3};
-use serde::Serialize;
 
 use crate::error::{Result, SimError};
-use crate::log::messages::{quat, Quat, StepRecord};
+use crate::log::messages::{quat, StepRecord};
 
-#[derive(Clone, Copy, Debug, Default, Serialize)]
-struct Time {
-    sec: u64,
-    nsec: u64,
-}
-
-#[derive(Clone, Copy, Debug, Default, Serialize)]
-struct Vector3 {
-    x: f64,
-    y: f64,
-    z: f64,
-}
-
-#[derive(Clone, Debug, Serialize)]
-struct Entry {
-    timestamp: Time,
-    parent_frame_id: String,
-    child_frame_id: String,
-    translation: Vector3,
-    rotation: Quat,
-}
-
-impl Entry {
-    fn new(parent: String, child: String) -> Self {
-        Self {
-            timestamp: Time::default(),
-            parent_frame_id: parent,
-            child_frame_id: child,
-            translation: Vector3::default(),
-            rotation: Quat::default(),
-        }
+fn entry(parent: String, child: String) -> FrameTransform {
+    FrameTransform {
+        timestamp: Some(Timestamp::MIN),
+        parent_frame_id: parent,
+        child_frame_id: child,
+        translation: Some(Vector3::default()),
+        rotation: Some(Quaternion::default()),
     }
-    fn set(&mut self, g: &Se3) {
-        self.translation = Vector3 {
-            x: g.trans.x,
-            y: g.trans.y,
-            z: g.trans.z,
-        };
-        self.rotation = quat(g);
+}
+
+fn set(e: &mut FrameTransform, g: &Se3) {
+    e.translation = Some(Vector3 {
+        x: g.trans.x,
+        y: g.trans.y,
+        z: g.trans.z,
+    });
+    let q = quat(g);
+    e.rotation = Some(Quaternion {
+        x: q.x,
+        y: q.y,
+        z: q.z,
+        w: q.w,
+    });
+}
+
+/// The inputs of the three trees for one period: each root's pose and joints.
+pub(crate) struct Frames {
+    t: f64,
+    roots: [Se3; 3],
+    q: [Vec<f64>; 3],
+}
+
+impl Frames {
+    /// Those of the record: the HLS's and the reference's spacecraft and arm, the
+    /// facility's vehicle (the identity on a fixed base) and joints.
+    pub(crate) fn of(r: &StepRecord) -> Self {
+        let facility_base = r.plant_base.map(|b| b.pose).unwrap_or_else(Se3::identity);
+        Self {
+            t: r.t,
+            roots: [r.hls.g_b, r.reference.g_b, facility_base],
+            q: [
+                r.hls.q.as_slice().to_vec(),
+                r.reference.q.as_slice().to_vec(),
+                r.plant_q.to_vec(),
+            ],
+        }
     }
 }
 
@@ -61,13 +68,7 @@ struct Tree {
 #[derive(Clone, Debug)]
 pub struct TransformTree {
     trees: Vec<Tree>,
-    entries: Vec<Entry>,
-}
-
-/// The message: borrows the entries.
-#[derive(Serialize)]
-pub struct Message<'a> {
-    transforms: &'a [Entry],
+    message: FrameTransforms,
 }
 
 impl TransformTree {
@@ -75,7 +76,7 @@ impl TransformTree {
     pub fn new(orbital: &Model, facility: &Model) -> Self {
         let mut t = Self {
             trees: Vec::new(),
-            entries: Vec::new(),
+            message: FrameTransforms::default(),
         };
         for (prefix, m) in [
             ("hls", orbital),
@@ -88,11 +89,12 @@ impl TransformTree {
     }
 
     fn add(&mut self, prefix: &str, m: &Model) {
-        let first = self.entries.len();
+        let entries = &mut self.message.transforms;
+        let first = entries.len();
         let name = |i: usize| format!("{prefix}/{}", m.body_names()[i]);
-        self.entries.push(Entry::new("world".into(), name(0)));
+        entries.push(entry("world".into(), name(0)));
         for i in 1..m.nbodies() {
-            self.entries.push(Entry::new(name(m.parents()[i]), name(i)));
+            entries.push(entry(name(m.parents()[i]), name(i)));
         }
         self.trees.push(Tree {
             model: m.clone(),
@@ -101,46 +103,39 @@ impl TransformTree {
         });
     }
 
-    /// Updates every entry from the record.
-    pub fn update(&mut self, r: &StepRecord) -> Result<()> {
-        let facility_base = r.plant_base.map(|b| b.pose).unwrap_or_else(Se3::identity);
-        let inputs: [(&Se3, &[f64]); 3] = [
-            (&r.hls.g_b, r.hls.q.as_slice()),
-            (&r.reference.g_b, r.reference.q.as_slice()),
-            (&facility_base, r.plant_q),
-        ];
-        for (tree, (base, q)) in self.trees.iter_mut().zip(inputs) {
-            forward_kinematics(&tree.model, &mut tree.data, q)
-                .map_err(|e| SimError::core(r.t, e))?;
-            self.entries[tree.first].set(base);
-            for i in 1..tree.model.nbodies() {
-                self.entries[tree.first + i].set(&tree.data.li_m_i[i]);
+    /// Updates every entry from the period's roots and joints.
+    pub(crate) fn update(&mut self, f: &Frames) -> Result<()> {
+        for (i, tree) in self.trees.iter_mut().enumerate() {
+            forward_kinematics(&tree.model, &mut tree.data, &f.q[i])
+                .map_err(|e| SimError::core(f.t, e))?;
+            let entries = &mut self.message.transforms;
+            set(&mut entries[tree.first], &f.roots[i]);
+            for b in 1..tree.model.nbodies() {
+                set(&mut entries[tree.first + b], &tree.data.li_m_i[b]);
             }
         }
         Ok(())
     }
 
-    /// The message stamped `t_ns`.
-    pub fn message(&mut self, t_ns: u64) -> Message<'_> {
-        let ts = Time {
-            sec: t_ns / 1_000_000_000,
-            nsec: t_ns % 1_000_000_000,
-        };
-        for e in self.entries.iter_mut() {
-            e.timestamp = ts;
+    /// The message stamped `t_ns` (its time stamps saturate past the year 2106).
+    pub(crate) fn message(&mut self, t_ns: u64) -> &FrameTransforms {
+        let ts = u32::try_from(t_ns / 1_000_000_000)
+            .ok()
+            .and_then(|sec| Timestamp::new_checked(sec, (t_ns % 1_000_000_000) as u32))
+            .unwrap_or(Timestamp::MAX);
+        for e in self.message.transforms.iter_mut() {
+            e.timestamp = Some(ts);
         }
-        Message {
-            transforms: &self.entries,
-        }
+        &self.message
     }
 
     /// Number of transforms per message.
     pub fn len(&self) -> usize {
-        self.entries.len()
+        self.message.transforms.len()
     }
 
     /// True when there is no transform.
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.message.transforms.is_empty()
     }
 }

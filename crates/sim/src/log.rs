@@ -59,13 +59,17 @@ mod tf;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
+use std::marker::PhantomData;
 use std::path::Path;
 use std::sync::mpsc::{self, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 use foxglove::messages::{log::Level, FrameTransforms, Log, Timestamp};
-use foxglove::{Channel, Context, McapCompression, McapWriteOptions, McapWriterHandle};
+use foxglove::{
+    Context, Encode, McapCompression, McapWriteOptions, McapWriterHandle, PartialMetadata,
+    RawChannel,
+};
 
 use crate::error::{Result, SimError};
 use crate::metrics::FaultRecord;
@@ -167,6 +171,37 @@ impl Seek for LatchedFile {
     }
 }
 
+/// A channel of messages `T`, encoded into the log thread's buffer (the SDK's typed
+/// channels allocate a buffer per message).
+struct Channel<T> {
+    raw: Arc<RawChannel>,
+    _message: PhantomData<fn(&T)>,
+}
+
+impl<T: Encode> Channel<T> {
+    fn new(ctx: &Arc<Context>, topic: &str) -> std::result::Result<Self, foxglove::FoxgloveError> {
+        let raw = ctx
+            .channel_builder(topic)
+            .message_encoding(T::get_message_encoding())
+            .schema(T::get_schema())
+            .build_raw()?;
+        Ok(Self {
+            raw,
+            _message: PhantomData,
+        })
+    }
+
+    /// Logs `msg` stamped `t_ns`, encoded in `buf`; the error names the topic.
+    fn log(&self, msg: &T, t_ns: u64, buf: &mut Vec<u8>) -> std::result::Result<(), String> {
+        buf.clear();
+        msg.encode(buf)
+            .map_err(|e| format!("{}: cannot encode the message: {e}", self.raw.topic()))?;
+        self.raw
+            .log_with_meta(buf, PartialMetadata::with_log_time(t_ns));
+        Ok(())
+    }
+}
+
 /// The channels of the log, on the log's own context.
 struct Channels {
     orbital_state: Channel<Orbhls<OrbitalState>>,
@@ -188,22 +223,22 @@ impl Channels {
     /// Every channel: the SDK writes a channel into the file at its first message, so that
     /// those without one (the passivity observer's in M2, the link's, the faults') are not
     /// in the file.
-    fn new(ctx: &Arc<Context>) -> Self {
-        Self {
-            orbital_state: ctx.channel_builder(TOPICS[0]).build(),
-            reference_state: ctx.channel_builder(TOPICS[1]).build(),
-            obsw_command: ctx.channel_builder(TOPICS[2]).build(),
-            facility_command: ctx.channel_builder(TOPICS[3]).build(),
-            measurement: ctx.channel_builder(TOPICS[4]).build(),
-            contact: ctx.channel_builder(TOPICS[5]).build(),
-            plant_state: ctx.channel_builder(TOPICS[6]).build(),
-            tf: ctx.channel_builder(TOPICS[7]).build(),
-            power: ctx.channel_builder(TOPICS[8]).build(),
-            passivity: ctx.channel_builder(PASSIVITY_TOPIC).build(),
-            link: ctx.channel_builder(LINK_TOPIC).build(),
-            fault: ctx.channel_builder(FAULT_TOPIC).build(),
-            log: ctx.channel_builder(LOG_TOPIC).build(),
-        }
+    fn new(ctx: &Arc<Context>) -> std::result::Result<Self, foxglove::FoxgloveError> {
+        Ok(Self {
+            orbital_state: Channel::new(ctx, TOPICS[0])?,
+            reference_state: Channel::new(ctx, TOPICS[1])?,
+            obsw_command: Channel::new(ctx, TOPICS[2])?,
+            facility_command: Channel::new(ctx, TOPICS[3])?,
+            measurement: Channel::new(ctx, TOPICS[4])?,
+            contact: Channel::new(ctx, TOPICS[5])?,
+            plant_state: Channel::new(ctx, TOPICS[6])?,
+            tf: Channel::new(ctx, TOPICS[7])?,
+            power: Channel::new(ctx, TOPICS[8])?,
+            passivity: Channel::new(ctx, PASSIVITY_TOPIC)?,
+            link: Channel::new(ctx, LINK_TOPIC)?,
+            fault: Channel::new(ctx, FAULT_TOPIC)?,
+            log: Channel::new(ctx, LOG_TOPIC)?,
+        })
     }
 }
 
@@ -230,36 +265,47 @@ enum Packet {
     Fault(Orbhls<SafetyFault>, Log, u64, SyncSender<()>),
 }
 
+/// Logs every message of a period.
+fn log_period(
+    c: &Channels,
+    p: &Period,
+    tf: &FrameTransforms,
+    buf: &mut Vec<u8>,
+) -> std::result::Result<(), String> {
+    let t = p.t_ns;
+    c.orbital_state.log(&p.state, t, buf)?;
+    c.reference_state.log(&p.reference, t, buf)?;
+    c.obsw_command.log(&p.obsw, t, buf)?;
+    c.facility_command.log(&p.facility, t, buf)?;
+    c.measurement.log(&p.measurement, t, buf)?;
+    c.contact.log(&p.contact, t, buf)?;
+    c.plant_state.log(&p.plant, t, buf)?;
+    if let Some(m) = &p.passivity {
+        c.passivity.log(m, t, buf)?;
+    }
+    if let Some(m) = &p.link {
+        c.link.log(m, t, buf)?;
+    }
+    c.tf.log(tf, t, buf)?;
+    c.power.log(&p.power, t, buf)
+}
+
 /// The log's thread: writes every packet in order, then closes the file.
 struct LogThread {
     _ctx: Arc<Context>,
     writer: McapWriterHandle<LatchedFile>,
     channels: Channels,
     tf: TransformTree,
+    buf: Vec<u8>,
     path: String,
     error: Latch,
 }
 
 impl LogThread {
     fn period(&mut self, p: &Period) -> Result<()> {
-        let (c, t) = (&self.channels, p.t_ns);
-        c.orbital_state.log_with_time(&p.state, t);
-        c.reference_state.log_with_time(&p.reference, t);
-        c.obsw_command.log_with_time(&p.obsw, t);
-        c.facility_command.log_with_time(&p.facility, t);
-        c.measurement.log_with_time(&p.measurement, t);
-        c.contact.log_with_time(&p.contact, t);
-        c.plant_state.log_with_time(&p.plant, t);
-        if let Some(m) = &p.passivity {
-            c.passivity.log_with_time(m, t);
-        }
-        if let Some(m) = &p.link {
-            c.link.log_with_time(m, t);
-        }
         self.tf.update(&p.frames)?;
-        c.tf.log_with_time(self.tf.message(t), t);
-        c.power.log_with_time(&p.power, t);
-        Ok(())
+        let tf = self.tf.message(p.t_ns);
+        log_period(&self.channels, p, tf, &mut self.buf).map_err(|e| output_error(&self.path, e))
     }
 
     fn serve(mut self, rx: Receiver<Packet>) -> Result<()> {
@@ -271,10 +317,17 @@ impl LogThread {
                     }
                 }
                 Packet::Fault(fault, line, t, done) => {
-                    self.channels.fault.log_with_time(&fault, t);
-                    self.channels.log.log_with_time(&line, t);
-                    if let Err(e) = self.writer.flush() {
-                        latch(&self.error, output_error(&self.path, e));
+                    let c = &self.channels;
+                    let logged = c
+                        .fault
+                        .log(&fault, t, &mut self.buf)
+                        .and_then(|()| c.log.log(&line, t, &mut self.buf))
+                        .map_err(|e| output_error(&self.path, e))
+                        .and_then(|()| {
+                            self.writer.flush().map_err(|e| output_error(&self.path, e))
+                        });
+                    if let Err(e) = logged {
+                        latch(&self.error, e);
                     }
                     let _ = done.send(());
                 }
@@ -341,7 +394,7 @@ impl McapLog {
             .mcap_writer_with_options(options)
             .create(file)
             .map_err(|e| output_error(&p, e))?;
-        let channels = Channels::new(&ctx);
+        let channels = Channels::new(&ctx).map_err(|e| output_error(&p, e))?;
         writer
             .write_metadata("orbhls", metadata.clone())
             .map_err(|e| output_error(&p, e))?;
@@ -353,6 +406,7 @@ impl McapLog {
             writer,
             channels,
             tf,
+            buf: Vec::with_capacity(4096),
             path: p.clone(),
             error: error.clone(),
         };

@@ -49,7 +49,7 @@ venv="$(mktemp -d)/venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet .
-"$venv/bin/python" -m pip install --quiet pytest pin mcap matplotlib "ruff~=0.17.0" pyarrow tomli-w "dask[distributed]" \
+"$venv/bin/python" -m pip install --quiet pytest pin mcap mcap-protobuf-support protobuf matplotlib "ruff~=0.17.0" pyarrow tomli-w "dask[distributed]" \
   "example-robot-data==6.0.0"
 "$venv/bin/python" -m pytest -q python/tests
 step "Python example: an HLS loop with the user's OBSW"

@@ -22,7 +22,8 @@ Contents:
   ``Scenario.from_toml(path).run(method, obsw=None, log=None, seed=None)`` runs one on the
   simulated facility with its reference run and returns a dict with the summary (as the
   ``orbhls`` command line's JSON) and the time series as NumPy arrays; ``obsw`` may be a
-  Python callable ``(t, state) -> (f_b_hat, tau_hat)``; ``log`` writes the MCAP log.
+  Python callable ``(t, state) -> (f_b_hat, tau_hat)``; ``log`` writes the MCAP log, which
+  ``orbhls.log.read_log(path)`` reads back into NumPy arrays per channel (the ``log`` extra).
   ``Scenario.from_dict(config, base_dir)`` builds one from a dict with the file's keys.
 * :class:`Campaign`: campaigns of scenario runs (Monte-Carlo dispersions and grid sweeps,
   locally or on a Dask cluster; ``orbhls.campaign``, ``docs/campaigns.md``);

@@ -1003,12 +1003,15 @@ class Scenario:
                 ``ValueError`` (naming ``obsw return value`` and the expected shapes); that
                 error, or any exception raised by the callable, stops the run and propagates
                 unchanged, with a note giving the time and the run.
-            log: write the MCAP log of the run here, as ``orbhls run --out`` does: JSON
-                messages on ``/orbital_state``, ``/reference_state``, ``/obsw_command``,
+            log: write the MCAP log of the run here, as ``orbhls run --out`` does: protobuf
+                messages (their schemas in the file, zstd-compressed chunks) on
+                ``/orbital_state``, ``/reference_state``, ``/obsw_command``,
                 ``/facility_command``, ``/measurement``, ``/contact``, ``/plant_state``,
                 ``/tf`` (``foxglove.FrameTransforms``) and ``/contact/power`` (the energy
                 balance of the HLS run and of the reference), one per channel per control
-                period.
+                period, ``/hls/passivity`` with M1 and M3, and ``/safety/fault`` and ``/log``
+                (``foxglove.Log``) on a fault; :func:`orbhls.log.read_log` reads it back into
+                arrays.
             seed: seed of every noise source (an int in [0, 2**64)); ``None``: :attr:`seed`.
             series: ``False``: return the summary only (no time series are kept; campaigns).
             deterministic: zero the wall-clock fields of the summary (``timing``,

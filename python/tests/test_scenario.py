@@ -581,12 +581,16 @@ def test_mcap_log(tmp_path):
     mcap_reader = pytest.importorskip(
         "mcap.reader", reason="reading the MCAP log needs the mcap package (pip install mcap)"
     )
+    mcap_protobuf = pytest.importorskip(
+        "mcap_protobuf.decoder",
+        reason="decoding the log needs mcap-protobuf-support (pip install orbhls[log])",
+    )
     s = orbhls.Scenario.from_toml(short_lwr4(tmp_path, duration=0.3, push_start=0.2))
     log = tmp_path / "run.mcap"
     r = s.run("m1", log=log)
     k = s.steps
     with open(log, "rb") as f:
-        reader = mcap_reader.make_reader(f)
+        reader = mcap_reader.make_reader(f, decoder_factories=[mcap_protobuf.DecoderFactory()])
         summary = reader.get_summary()
         channels = {c.topic: c for c in summary.channels.values()}
         # M1 logs its passivity observer as well.
@@ -595,13 +599,13 @@ def test_mcap_log(tmp_path):
         for topic, c in channels.items():
             schema = summary.schemas[c.schema_id]
             assert schema.name == topics[topic], topic
-            assert schema.encoding == "jsonschema"
-            json.loads(schema.data)
-            assert c.message_encoding == "json"
+            assert schema.encoding == "protobuf"
+            assert c.message_encoding == "protobuf"
             assert summary.statistics.channel_message_counts[c.id] == k, topic
         messages = {topic: [] for topic in topics}
-        for _, channel, message in reader.iter_messages():
-            messages[channel.topic].append((message.log_time, json.loads(message.data)))
+        for schema, channel, message, decoded in reader.iter_decoded_messages():
+            assert decoded.DESCRIPTOR.full_name == schema.name
+            messages[channel.topic].append((message.log_time, decoded))
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
     assert metadata["orbhls"]["method"] == "m1"
     assert metadata["orbhls"]["steps"] == str(k)
@@ -611,35 +615,35 @@ def test_mcap_log(tmp_path):
         np.testing.assert_array_equal(times, np.round(r["t"] * 1e9).astype(np.uint64))
     # The log and the series agree.
     state = messages["/orbital_state"]
-    np.testing.assert_array_equal(np.array([m["momentum_map"] for _, m in state]), r["momentum"])
-    np.testing.assert_array_equal(np.array([m["q"] for _, m in state]), r["q"])
+    np.testing.assert_array_equal(np.array([m.momentum_map for _, m in state]), r["momentum"])
+    np.testing.assert_array_equal(np.array([m.q for _, m in state]), r["q"])
     ref = messages["/reference_state"]
-    np.testing.assert_array_equal(np.array([m["q"] for _, m in ref]), r["ref_q"])
+    np.testing.assert_array_equal(np.array([m.q for _, m in ref]), r["ref_q"])
     cmd = messages["/obsw_command"]
-    np.testing.assert_array_equal(np.array([m["tau_hat"] for _, m in cmd]), r["tau_hat"])
+    np.testing.assert_array_equal(np.array([m.tau_hat for _, m in cmd]), r["tau_hat"])
     fac = messages["/facility_command"]
-    np.testing.assert_array_equal(np.array([m["tau"] for _, m in fac]), r["tau"])
+    np.testing.assert_array_equal(np.array([m.tau for _, m in fac]), r["tau"])
     contact = messages["/contact"]
-    np.testing.assert_array_equal(np.array([m["facility"]["wrench"] for _, m in contact]), r["f_e"])
+    np.testing.assert_array_equal(np.array([m.facility.wrench for _, m in contact]), r["f_e"])
     # /tf: foxglove.FrameTransforms from `world`, the three trees.
     _, tf = messages["/tf"][-1]
-    frames = {e["child_frame_id"]: e for e in tf["transforms"]}
-    roots = [e for e in tf["transforms"] if e["parent_frame_id"] == "world"]
-    assert {e["child_frame_id"].split("/")[0] for e in roots} == {"hls", "reference", "facility"}
-    for e in tf["transforms"]:
-        assert set(e) == {
+    frames = {e.child_frame_id: e for e in tf.transforms}
+    roots = [e for e in tf.transforms if e.parent_frame_id == "world"]
+    assert {e.child_frame_id.split("/")[0] for e in roots} == {"hls", "reference", "facility"}
+    for e in tf.transforms:
+        assert {f.name for f, _ in e.ListFields()} == {
             "timestamp",
             "parent_frame_id",
             "child_frame_id",
             "translation",
             "rotation",
         }
-        assert e["parent_frame_id"] == "world" or e["parent_frame_id"] in frames
-        q = e["rotation"]
-        assert np.hypot.reduce([q["x"], q["y"], q["z"], q["w"]]) == pytest.approx(1.0)
-    hls_root = next(e for e in roots if e["child_frame_id"].startswith("hls/"))
-    p = hls_root["translation"]
-    np.testing.assert_allclose([p["x"], p["y"], p["z"]], r["base_pose"][-1, :3, 3], atol=1e-12)
+        assert e.parent_frame_id == "world" or e.parent_frame_id in frames
+        q = e.rotation
+        assert np.hypot.reduce([q.x, q.y, q.z, q.w]) == pytest.approx(1.0)
+    hls_root = next(e for e in roots if e.child_frame_id.startswith("hls/"))
+    p = hls_root.translation
+    np.testing.assert_allclose([p.x, p.y, p.z], r["base_pose"][-1, :3, 3], atol=1e-12)
 
 
 def test_log_that_cannot_be_written_raises(short, tmp_path):

@@ -258,7 +258,7 @@ def test_three_processes_with_the_obsw_apart(tmp_path):
 
 @needs_cli
 def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
-    from mcap.reader import make_reader
+    from orbhls.log import read_log
 
     path = short_scenario(tmp_path, 3.0)
     log = tmp_path / "hls.mcap"
@@ -285,14 +285,11 @@ def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
     assert injected["reordered"] > 0 and p["out_of_order"] > 0, (injected, p)
     assert arm["missed_cycles"] > 0
     # The log holds every period run (up to a stop).
-    counts, missed = {}, 0
-    with open(log, "rb") as f:
-        for _, channel, message in make_reader(f).iter_messages():
-            counts[channel.topic] = counts.get(channel.topic, 0) + 1
-            if channel.topic == "/link/arm":
-                missed += json.loads(message.data)["missed"]
+    logged = read_log(log, topics=["/measurement", "/facility_command", "/link/arm"])
+    counts = {topic: len(fields["log_time"]) for topic, fields in logged.items()}
     assert counts["/measurement"] == hls["steps"] and counts["/facility_command"] == hls["steps"]
     # Every period's link timing too, its missed periods those of the summary.
+    missed = int(np.sum(logged["/link/arm"]["missed"]))
     assert counts["/link/arm"] == hls["steps"] and missed == arm["missed_cycles"]
 
 
@@ -444,8 +441,12 @@ def vehicle_session(tmp_path, path, facility_args=PATIENT_FACILITY, hls_args=PAT
 def test_the_vehicle_facility_as_two_processes_over_the_arm_and_vehicle_links(tmp_path):
     # The KR 120's RSI-like link every 4 ms beside the arm's at 1 kHz, in real time, 3 s of
     # M3 (the approach begins at 1 s).
+    from orbhls.log import read_log
+
     path = short_vehicle_scenario(tmp_path, 3.0)
-    h, fac, code = vehicle_session(tmp_path, path)
+    h, fac, code = vehicle_session(
+        tmp_path, path, hls_args=(*PATIENT_HLS, "--out", tmp_path / "v.mcap")
+    )
     assert h["method"] == "m3" and h["steps"] == 3000
     links = links_of(h)
     assert set(links) == {"arm", "vehicle"}
@@ -455,6 +456,11 @@ def test_the_vehicle_facility_as_two_processes_over_the_arm_and_vehicle_links(tm
     assert served["cycles"] == 750
     assert served["packets"]["answered"] == 750 - served["missed_cycles"]
     assert vehicle["packets"]["accepted"] == 750 - vehicle["packets"]["missed"]
+    # The log holds every interface cycle's timing, its missed cycles those of the summary.
+    cycles = read_log(tmp_path / "v.mcap", topics=["/link/vehicle"])["/link/vehicle"]
+    assert len(cycles["seq"]) == 750 and list(cycles["seq"][:3]) == [1, 2, 3]
+    assert int(np.sum(cycles["missed"])) == vehicle["missed_cycles"]
+    assert np.all(cycles["answer_us"][~cycles["missed"].astype(bool)] > 0)
     n = disturbed(h, fac)
     for end, e in (("hls", vehicle), ("facility", served)):
         if e["missed_cycles"]:

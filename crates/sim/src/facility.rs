@@ -66,6 +66,11 @@ pub trait Facility {
     fn link_period(&self) -> Option<crate::link::LinkPeriod> {
         None
     }
+    /// The vehicle link's interface cycle that starts in the last period, if the facility is
+    /// remote and has a vehicle (for the log).
+    fn vehicle_link_period(&self) -> Option<crate::link::LinkPeriod> {
+        None
+    }
     /// The statistics of the facility's link, if it is remote.
     fn link_summary(&mut self) -> Option<crate::link::LinkSummary> {
         None

@@ -45,7 +45,9 @@
 //! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
 //! `orbhls.LinkPeriod`: the cycle `seq`, whether it was `missed`, the reading's arrival
 //! interval `interval_us` and the time to its answer `answer_us`, µs), one message per
-//! period.
+//! period; over the links of a vehicle facility also [`VEHICLE_LINK_TOPIC`]
+//! (`/link/vehicle`, the same schema: the `IPOC` as `seq`, the `<Rob>`'s arrival interval and
+//! the time to the `<Sen>`), one message per interface cycle.
 //!
 //! A run that faults adds the channel [`FAULT_TOPIC`] (`/safety/fault`, schema
 //! `orbhls.SafetyFault`: `t`, `quantity`, `index` (absent where none), `value`, `limit`,
@@ -106,6 +108,10 @@ pub const LOG_TOPIC: &str = "/log";
 
 /// The topic of the arm link's timing, per period (a run over the link).
 pub const LINK_TOPIC: &str = "/link/arm";
+
+/// The topic of the vehicle link's timing, per interface cycle (a run over the links of a
+/// vehicle facility).
+pub const VEHICLE_LINK_TOPIC: &str = "/link/vehicle";
 
 /// The zstd level of the chunks: level 1 compresses Scenario 1's log 5 % less than level 3
 /// in two thirds of the time, and the log's thread is the slower of the two.
@@ -215,6 +221,7 @@ struct Channels {
     power: Channel<Orbhls<ContactPower>>,
     passivity: Channel<Orbhls<Passivity>>,
     link: Channel<Orbhls<LinkPeriod>>,
+    vehicle_link: Channel<Orbhls<LinkPeriod>>,
     fault: Channel<Orbhls<SafetyFault>>,
     log: Channel<Log>,
 }
@@ -236,6 +243,7 @@ impl Channels {
             power: Channel::new(ctx, TOPICS[8])?,
             passivity: Channel::new(ctx, PASSIVITY_TOPIC)?,
             link: Channel::new(ctx, LINK_TOPIC)?,
+            vehicle_link: Channel::new(ctx, VEHICLE_LINK_TOPIC)?,
             fault: Channel::new(ctx, FAULT_TOPIC)?,
             log: Channel::new(ctx, LOG_TOPIC)?,
         })
@@ -254,6 +262,7 @@ struct Period {
     plant: Orbhls<PlantState>,
     passivity: Option<Orbhls<Passivity>>,
     link: Option<Orbhls<LinkPeriod>>,
+    vehicle_link: Option<Orbhls<LinkPeriod>>,
     power: Orbhls<ContactPower>,
     frames: Frames,
 }
@@ -285,6 +294,9 @@ fn log_period(
     }
     if let Some(m) = &p.link {
         c.link.log(m, t, buf)?;
+    }
+    if let Some(m) = &p.vehicle_link {
+        c.vehicle_link.log(m, t, buf)?;
     }
     c.tf.log(tf, t, buf)?;
     c.power.log(&p.power, t, buf)
@@ -463,6 +475,7 @@ impl McapLog {
             plant: messages::plant(r),
             passivity: r.passivity.as_ref().map(|p| messages::passivity(r.t, p)),
             link: r.link.as_ref().map(|l| messages::link(r.t, l)),
+            vehicle_link: r.vehicle_link.as_ref().map(|l| messages::link(r.t, l)),
             power: messages::power(r),
             frames: Frames::of(r),
         };

@@ -415,6 +415,7 @@ impl Runner {
             passivity: self.hls.passivity().copied(),
             energy: (self.hls_balance, self.ref_balance),
             link: self.facility.link_period(),
+            vehicle_link: self.facility.vehicle_link_period(),
         };
         if let Some(p) = &record.passivity {
             self.passivity.update(p);

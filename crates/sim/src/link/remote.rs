@@ -322,8 +322,9 @@ impl Facility for RemoteFacility {
         let deadline = self.deadline(k32);
         let mut vehicle_got = true;
         if let Some(v) = self.vehicle.as_mut() {
-            if let Some(ipoc) = v.ipoc_at(k) {
-                vehicle_got = v.wait_for(ipoc, k, deadline);
+            match v.ipoc_at(k) {
+                Some(ipoc) => vehicle_got = v.wait_for(ipoc, k, deadline),
+                None => v.no_cycle(),
             }
             self.reading.vehicle = Some(v.measurement(k));
         }
@@ -406,6 +407,10 @@ impl Facility for RemoteFacility {
 
     fn link_summary(&mut self) -> Option<LinkSummary> {
         Some(self.summary())
+    }
+
+    fn vehicle_link_period(&self) -> Option<LinkPeriod> {
+        self.vehicle.as_ref().and_then(VehicleLink::period)
     }
 
     fn vehicle_link_summary(&mut self) -> Option<LinkSummary> {

@@ -21,7 +21,7 @@ use super::codec::{
 };
 use super::serve::vehicle_ratio;
 use super::socket::{nonblocking, recv_until, RECV_BUFFER};
-use super::timing::{LinkSummary, LinkTiming};
+use super::timing::{LinkPeriod, LinkSummary, LinkTiming};
 use crate::error::{Result, SimError};
 use crate::plant::Actuation;
 use crate::scenario::config::FacilityKind;
@@ -116,6 +116,9 @@ pub struct VehicleLink {
     answer_for: Option<(u64, Instant)>,
     cycles: u64,
     missed_cycles: u64,
+    /// The interface cycle of the last period, if one started in it (for the log).
+    period: Option<LinkPeriod>,
+    last_arrival: Option<Instant>,
 }
 
 impl VehicleLink {
@@ -149,6 +152,8 @@ impl VehicleLink {
             answer_for: None,
             cycles: 0,
             missed_cycles: 0,
+            period: None,
+            last_arrival: None,
             opts,
         })
     }
@@ -190,6 +195,11 @@ impl VehicleLink {
     /// came and the estimate is updated.
     pub fn wait_for(&mut self, ipoc: u64, k: usize, deadline: Instant) -> bool {
         self.cycles += 1;
+        self.period = Some(LinkPeriod {
+            seq: ipoc as u32,
+            missed: true,
+            ..LinkPeriod::default()
+        });
         if let Some((i, pose, at)) = self.kept.take() {
             if i == ipoc {
                 self.accept(ipoc, k, pose, at);
@@ -214,6 +224,18 @@ impl VehicleLink {
             break;
         }
         self.missed()
+    }
+
+    /// A period in which no interface cycle starts.
+    pub fn no_cycle(&mut self) {
+        self.period = None;
+    }
+
+    /// The interface cycle that started in the last period, if one did: its `IPOC` (low 32
+    /// bits), whether its state was missed, the interval since the last state's arrival and
+    /// the time to the answer (µs).
+    pub fn period(&self) -> Option<LinkPeriod> {
+        self.period
     }
 
     fn missed(&mut self) -> bool {
@@ -253,6 +275,12 @@ impl VehicleLink {
             1
         };
         self.timing.arrival(at, gap);
+        let interval = self.last_arrival.map_or(0.0, |l| at.duration_since(l).as_secs_f64());
+        self.last_arrival = Some(at);
+        if let Some(p) = self.period.as_mut() {
+            p.missed = false;
+            p.interval_us = interval * 1e6;
+        }
         if self.received_any {
             let span = periods as f64 * self.dt;
             if span > 0.0 {
@@ -295,7 +323,11 @@ impl VehicleLink {
         self.send(&c)?;
         self.counters.answered += 1;
         if let Some((_, at)) = self.answer_for.take() {
-            self.timing.answered(at.elapsed());
+            let elapsed = at.elapsed();
+            self.timing.answered(elapsed);
+            if let Some(p) = self.period.as_mut() {
+                p.answer_us = elapsed.as_secs_f64() * 1e6;
+            }
         }
         Ok(())
     }

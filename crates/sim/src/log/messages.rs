@@ -46,6 +46,9 @@ pub struct StepRecord<'a> {
     pub energy: (EnergyBalance, EnergyBalance),
     /// The period of the arm link, when the facility is remote.
     pub link: Option<crate::link::LinkPeriod>,
+    /// The vehicle link's interface cycle that starts in this period, when the facility is
+    /// remote and has a vehicle.
+    pub vehicle_link: Option<crate::link::LinkPeriod>,
 }
 
 /// The package of orbhls's schemas.
@@ -368,7 +371,7 @@ pub(crate) fn passivity(t: f64, p: &PassivityState) -> Orbhls<Passivity> {
     })
 }
 
-/// `/link/arm`.
+/// `/link/arm` and `/link/vehicle`.
 #[derive(Encode)]
 pub struct LinkPeriod {
     t: f64,

@@ -52,7 +52,11 @@
 //! `message`) with one message per fault, stamped with the period in which it was detected,
 //! and the same fault in a sentence on [`LOG_TOPIC`] (`/log`, `foxglove.Log`, level
 //! `ERROR`, name `safety`), which the Foxglove app's Log panel lists.
+//!
+//! The same messages can also be served live over the Foxglove WebSocket protocol, with or
+//! without a file: see [`live`] and [`McapLog::open`].
 
+pub mod live;
 mod messages;
 mod tf;
 
@@ -60,7 +64,8 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
-use std::sync::mpsc::{self, Receiver, SyncSender};
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{self, Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
@@ -69,6 +74,7 @@ use foxglove::{Channel, Context, McapCompression, McapWriteOptions, McapWriterHa
 
 use crate::error::{Result, SimError};
 use crate::metrics::FaultRecord;
+use live::{Counters, LiveServer};
 pub use messages::StepRecord;
 use messages::{
     Contact, ContactPower, FacilityCommand, LinkPeriod, Measurement, ObswCommand, Orbhls,
@@ -233,7 +239,10 @@ enum Packet {
 /// The log's thread: writes every packet in order, then closes the file.
 struct LogThread {
     _ctx: Arc<Context>,
-    writer: McapWriterHandle<LatchedFile>,
+    /// The file (none for a live view only).
+    writer: Option<McapWriterHandle<LatchedFile>>,
+    /// The live view's counters (a live view only).
+    live: Option<Arc<Counters>>,
     channels: Channels,
     tf: TransformTree,
     path: String,
@@ -259,6 +268,9 @@ impl LogThread {
         self.tf.update(&p.frames)?;
         c.tf.log_with_time(self.tf.message(t), t);
         c.power.log_with_time(&p.power, t);
+        if let Some(live) = &self.live {
+            live.sent.fetch_add(1, Ordering::Relaxed);
+        }
         Ok(())
     }
 
@@ -273,7 +285,7 @@ impl LogThread {
                 Packet::Fault(fault, line, t, done) => {
                     self.channels.fault.log_with_time(&fault, t);
                     self.channels.log.log_with_time(&line, t);
-                    if let Err(e) = self.writer.flush() {
+                    if let Some(Err(e)) = self.writer.as_mut().map(|w| w.flush()) {
                         latch(&self.error, output_error(&self.path, e));
                     }
                     let _ = done.send(());
@@ -284,17 +296,20 @@ impl LogThread {
                 break;
             }
         }
-        let mut file = self
-            .writer
-            .close()
-            .map_err(|e| output_error(&self.path, e))?;
+        let Some(writer) = self.writer else {
+            return Ok(());
+        };
+        let mut file = writer.close().map_err(|e| output_error(&self.path, e))?;
         file.flush().map_err(|e| output_error(&self.path, e))
     }
 }
 
-/// An open MCAP log.
+/// An open MCAP log, or a live view of the run, or both.
 pub struct McapLog {
     tx: Option<SyncSender<Packet>>,
+    /// A live view without a file: periods are dropped (and counted here) rather than
+    /// waited for when the log's thread is behind.
+    lossy: Option<Arc<Counters>>,
     thread: Option<JoinHandle<Result<()>>>,
     error: Latch,
     path: String,
@@ -321,36 +336,65 @@ impl McapLog {
         tf: TransformTree,
         metadata: &BTreeMap<String, String>,
     ) -> Result<Self> {
-        let p = path.display().to_string();
-        let file = File::create(path).map_err(|e| output_error(&p, e))?;
-        let error = Latch::default();
-        let file = LatchedFile {
-            inner: BufWriter::new(file),
-            path: p.clone(),
-            error: error.clone(),
+        Self::open(Some(path), None, tf, metadata)
+    }
+
+    /// As [`McapLog::create`], the file optional, and with `live` the same messages also
+    /// served by the live server, on its context (at least one of the two). With a file the
+    /// control loop waits for a log's thread behind it, as with a file alone; without one
+    /// it does not wait: the period is dropped and counted in the live summary.
+    pub fn open(
+        path: Option<&Path>,
+        live: Option<&LiveServer>,
+        tf: TransformTree,
+        metadata: &BTreeMap<String, String>,
+    ) -> Result<Self> {
+        let p = match (path, live) {
+            (Some(path), _) => path.display().to_string(),
+            (None, Some(live)) => format!("ws://{}", live.addr()),
+            (None, None) => return Err(output_error("log", "neither a file nor a live view")),
         };
-        // A context of its own: runs in parallel threads write to their own files.
-        let ctx = Context::new();
-        let options = McapWriteOptions::new()
-            .compression(Some(McapCompression::Zstd))
-            .compression_level(ZSTD_LEVEL)
-            .compression_threads(ZSTD_THREADS)
-            .chunk_size(Some(CHUNK_SIZE))
-            .profile("");
-        let writer = ctx
-            .mcap_writer_with_options(options)
-            .create(file)
-            .map_err(|e| output_error(&p, e))?;
+        let error = Latch::default();
+        // A context of its own (or the live server's): runs in parallel threads write to
+        // their own files.
+        let ctx = live.map_or_else(Context::new, |l| l.context().clone());
+        let writer = match path {
+            Some(path) => {
+                let file = File::create(path).map_err(|e| output_error(&p, e))?;
+                let file = LatchedFile {
+                    inner: BufWriter::new(file),
+                    path: p.clone(),
+                    error: error.clone(),
+                };
+                let options = McapWriteOptions::new()
+                    .compression(Some(McapCompression::Zstd))
+                    .compression_level(ZSTD_LEVEL)
+                    .compression_threads(ZSTD_THREADS)
+                    .chunk_size(Some(CHUNK_SIZE))
+                    .profile("");
+                let writer = ctx
+                    .mcap_writer_with_options(options)
+                    .create(file)
+                    .map_err(|e| output_error(&p, e))?;
+                Some(writer)
+            }
+            None => None,
+        };
         let channels = Channels::new(&ctx);
-        writer
-            .write_metadata("orbhls", metadata.clone())
-            .map_err(|e| output_error(&p, e))?;
+        if let Some(writer) = &writer {
+            writer
+                .write_metadata("orbhls", metadata.clone())
+                .map_err(|e| output_error(&p, e))?;
+        }
         if let Some(e) = take(&error) {
             return Err(e);
         }
+        let live = live.map(|l| l.counters().clone());
+        let lossy = if writer.is_none() { live.clone() } else { None };
         let state = LogThread {
             _ctx: ctx,
             writer,
+            live,
             channels,
             tf,
             path: p.clone(),
@@ -363,6 +407,7 @@ impl McapLog {
             .map_err(|e| output_error(&p, e))?;
         Ok(Self {
             tx: Some(tx),
+            lossy,
             thread: Some(thread),
             error,
             path: p,
@@ -412,7 +457,21 @@ impl McapLog {
             power: messages::power(r),
             frames: Frames::of(r),
         };
-        self.send(Packet::Period(Box::new(period)))
+        let packet = Packet::Period(Box::new(period));
+        if let (Some(counters), Some(tx)) = (&self.lossy, &self.tx) {
+            match tx.try_send(packet) {
+                Err(TrySendError::Full(_)) => {
+                    counters.dropped.fetch_add(1, Ordering::Relaxed);
+                    return match take(&self.error) {
+                        Some(e) => Err(e),
+                        None => Ok(()),
+                    };
+                }
+                Err(TrySendError::Disconnected(packet)) => return self.send(packet),
+                Ok(()) => return Ok(()),
+            }
+        }
+        self.send(packet)
     }
 
     /// Writes a fault of the safety supervisor on [`FAULT_TOPIC`] and on [`LOG_TOPIC`], and

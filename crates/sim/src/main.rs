@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! orbhls run SCENARIO.toml [--method m1|m2|m3|p0|p1] [--out run.mcap] [--summary run.json] [--seed N] [--deterministic]
+//!            [--live [ADDR]] [--pace FACTOR | --no-pace] [--live-linger S]
 //! orbhls compare SCENARIO.toml --methods p1,m1 [--seed N] [--summary compare.json] [--deterministic]
 //! orbhls analyze SCENARIO.toml [--delays 0..12] [--at start|goal] [--friction viscous|tangent|none] [--json analysis.json]
 //! orbhls facility serve SCENARIO.toml --bind ADDR [--loss P --duplicate P --reorder P --jitter-us N]
@@ -26,6 +27,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use orbhls_core::hls::Method;
 use orbhls_sim::analysis::{AnalysisOptions, FrictionModel, Point};
+use orbhls_sim::log::live::LiveServer;
 use orbhls_sim::metrics::Summary;
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::{scenario, SimError};
@@ -66,6 +68,8 @@ enum Command {
         /// scenario and seed then give byte-identical summaries and logs.
         #[arg(long)]
         deterministic: bool,
+        #[command(flatten)]
+        live: LiveArgs,
     },
     /// Run one scenario with several methods and compare them side by side.
     Compare {
@@ -168,6 +172,53 @@ fn parse_friction(s: &str) -> Result<FrictionModel, String> {
     }
 }
 
+/// The live view of `orbhls run`.
+#[derive(clap::Args, Debug)]
+struct LiveArgs {
+    /// Serve the log's channels live over the Foxglove WebSocket protocol on ADDR
+    /// (default 127.0.0.1:8765; port 0 picks a free one), with or without `--out`. The
+    /// address served is printed on stderr. A live run is paced to real time unless
+    /// `--pace` or `--no-pace` says otherwise.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1,
+          default_missing_value = orbhls_sim::log::live::DEFAULT_ADDR)]
+    live: Option<String>,
+    /// Pace the run to FACTOR simulated seconds per wall-clock second (1: real time;
+    /// default 1 with `--live`, unpaced without).
+    #[arg(long, value_name = "FACTOR", value_parser = parse_pace, conflicts_with = "no_pace")]
+    pace: Option<f64>,
+    /// Run as fast as possible, also with `--live`.
+    #[arg(long)]
+    no_pace: bool,
+    /// Keep serving the live view this many seconds after the run ends.
+    #[arg(long, value_name = "S", value_parser = parse_linger, requires = "live")]
+    live_linger: Option<f64>,
+}
+
+impl LiveArgs {
+    /// The pace factor of the run, if paced.
+    fn pace(&self) -> Option<f64> {
+        if self.no_pace {
+            None
+        } else {
+            self.pace.or(self.live.as_ref().map(|_| 1.0))
+        }
+    }
+}
+
+fn parse_pace(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 => Ok(f),
+        _ => Err(format!("`{s}` is not a positive number")),
+    }
+}
+
+fn parse_linger(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && f >= 0.0 => Ok(f),
+        _ => Err(format!("`{s}` is not a number of seconds >= 0")),
+    }
+}
+
 /// Exit code of a run stopped by a safety fault.
 const EXIT_SAFETY_FAULT: u8 = 3;
 
@@ -185,7 +236,8 @@ fn main() -> ExitCode {
             summary,
             seed,
             deterministic,
-        } => run(&scenario, method, out, summary, seed, deterministic),
+            live,
+        } => run(&scenario, method, out, summary, seed, deterministic, &live),
         Command::Compare {
             scenario,
             methods,
@@ -224,7 +276,14 @@ fn main() -> ExitCode {
 
 /// Runs with a progress bar on stderr that appears once the run has taken a second.
 fn run_with_progress(s: &scenario::Scenario, opts: &RunOptions) -> Result<Summary, SimError> {
-    let runner = Runner::new(s, opts)?;
+    run_runner(s, opts, Runner::new(s, opts)?)
+}
+
+fn run_runner(
+    s: &scenario::Scenario,
+    opts: &RunOptions,
+    runner: Runner,
+) -> Result<Summary, SimError> {
     let bar =
         ProgressBar::with_draw_target(Some(runner.steps() as u64), ProgressDrawTarget::hidden());
     let method = opts.method.unwrap_or(s.default_method).name();
@@ -274,19 +333,64 @@ fn run(
     summary_path: Option<PathBuf>,
     seed: Option<u64>,
     deterministic: bool,
+    live: &LiveArgs,
 ) -> Result<bool, SimError> {
     let s = scenario::load(path)?;
+    let Some(addr) = &live.live else {
+        let opts = RunOptions {
+            method,
+            seed,
+            mcap: out,
+            deterministic,
+        };
+        let mut runner = Runner::new(&s, &opts)?;
+        if let Some(f) = live.pace() {
+            runner = runner.paced(f);
+        }
+        let summary = run_runner(&s, &opts, runner)?;
+        print!("{}", table::single(&summary));
+        if let Some(p) = summary_path {
+            write_json(&p, &summary)?;
+        }
+        return Ok(report_faults(&summary));
+    };
     let opts = RunOptions {
         method,
         seed,
-        mcap: out,
+        mcap: None,
         deterministic,
     };
-    let summary = run_with_progress(&s, &opts)?;
+    let server = LiveServer::start(addr)?;
+    eprintln!("live: serving ws://{}", server.addr());
+    let mut runner = Runner::new(&s, &opts)?.with_live(&s, out.as_deref(), &server)?;
+    if let Some(f) = live.pace() {
+        runner = runner.paced(f);
+    }
+    let summary = run_runner(&s, &opts, runner)?;
+    let live_summary = server.summary();
+    eprintln!(
+        "live: {} clients, {} periods sent, {} dropped",
+        live_summary.clients, live_summary.sent, live_summary.dropped
+    );
     print!("{}", table::single(&summary));
     if let Some(p) = summary_path {
-        write_json(&p, &summary)?;
+        // The run's summary with the live view's counters as `live`.
+        let mut value = serde_json::to_value(&summary).map_err(|e| SimError::Output {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        })?;
+        if let Some(map) = value.as_object_mut() {
+            map.insert(
+                "live".to_string(),
+                serde_json::to_value(&live_summary).unwrap_or_default(),
+            );
+        }
+        write_json(&p, &value)?;
     }
+    if let Some(s) = live.live_linger {
+        std::thread::sleep(Duration::from_secs_f64(s));
+    }
+    server.stop();
     Ok(report_faults(&summary))
 }
 

@@ -15,8 +15,8 @@
 //! the OBSW command), never the supervisor itself.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use orbhls_core::hls::Method;
 use orbhls_core::hls::{Hls, ObswCommand};
@@ -29,6 +29,7 @@ use crate::energy::{EnergyBalance, WorkMeter};
 use crate::error::{Result, SimError};
 use crate::facility::{Facility, SimulatedFacility};
 use crate::integrator::IntegratorStats;
+use crate::log::live::LiveServer;
 use crate::log::{McapLog, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
@@ -137,6 +138,8 @@ pub struct Runner {
     passivity: PassivityTrack,
     compensation: &'static str,
     deterministic: bool,
+    /// Simulated seconds per wall-clock second, when paced.
+    pace: Option<f64>,
 }
 
 fn core_at(t: f64) -> impl Fn(orbhls_core::Error) -> SimError {
@@ -261,7 +264,37 @@ impl Runner {
             passivity: PassivityTrack::default(),
             compensation: c.hls.compensation.name(),
             deterministic: opts.deterministic,
+            pace: None,
         })
+    }
+
+    /// Logs the run to the live server `live` (see [`crate::log::live`]) and to the MCAP
+    /// file `mcap` if given, in place of the log of `RunOptions::mcap` (give the file here
+    /// rather than there: the same messages then go to both).
+    pub fn with_live(
+        mut self,
+        s: &Scenario,
+        mcap: Option<&Path>,
+        live: &LiveServer,
+    ) -> Result<Self> {
+        if let Some(log) = self.log.take() {
+            log.finish()?;
+        }
+        self.log = Some(McapLog::open(
+            mcap,
+            Some(live),
+            TransformTree::new(&s.orbital, &s.facility),
+            &metadata(s, self.method, self.seed),
+        )?);
+        Ok(self)
+    }
+
+    /// Paces the run to `factor` simulated seconds per wall-clock second (1: real time):
+    /// a period that ends ahead of the wall clock waits for it. A `factor` that is not
+    /// finite and positive leaves the run unpaced.
+    pub fn paced(mut self, factor: f64) -> Self {
+        self.pace = (factor.is_finite() && factor > 0.0).then_some(factor);
+        self
     }
 
     /// Number of control periods.
@@ -461,6 +494,12 @@ impl Runner {
             };
             if k % 100 == 0 {
                 progress(k);
+            }
+            if let Some(factor) = self.pace {
+                let due = Duration::from_secs_f64((k + 1) as f64 * self.dt / factor);
+                if let Some(ahead) = due.checked_sub(start.elapsed()) {
+                    std::thread::sleep(ahead);
+                }
             }
             if faulted {
                 done = k + 1;

@@ -270,7 +270,8 @@ impl Runner {
 
     /// Logs the run to the live server `live` (see [`crate::log::live`]) and to the MCAP
     /// file `mcap` if given, in place of the log of `RunOptions::mcap` (give the file here
-    /// rather than there: the same messages then go to both).
+    /// rather than there: the same messages then go to both). One run at a time per
+    /// server: a run's channels stay on the server's context after it.
     pub fn with_live(
         mut self,
         s: &Scenario,

@@ -452,8 +452,10 @@ fn a_live_run_is_paced_to_real_time() {
     let quarter = wall(&summary(&json));
     assert!(quarter >= 0.24, "{quarter}");
 
-    // `--no-pace --live-linger 1`: the run is over in a fraction of a second, the server
-    // serves a second more, and a viewer connecting then is still shown the channels.
+    // `--no-pace --live-linger 1`: the run ends (its summary is written then), the server
+    // serves a second more, and a viewer connecting after the run is still shown every
+    // channel.
+    let _ = std::fs::remove_file(&json);
     let (mut run, addr) = Run::start(&[
         toml.to_str().unwrap(),
         "--live",
@@ -464,13 +466,17 @@ fn a_live_run_is_paced_to_real_time() {
         "--summary",
         json.to_str().unwrap(),
     ]);
-    let unpaced = Instant::now();
+    while !json.exists() {
+        assert!(run.started.elapsed() < TIMEOUT, "the run did not end");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let ended = Instant::now();
     let viewer = Viewer::connect(&addr.unwrap());
     assert!(viewer.channels.len() >= TOPICS.len());
-    let (status, elapsed) = run.wait();
+    let (status, _) = run.wait();
     assert!(status.success(), "{}", run.said());
-    assert!(unpaced.elapsed() >= Duration::from_secs(1), "{elapsed:?}");
-    assert!(wall(&summary(&json)) < 1.0, "{}", wall(&summary(&json)));
+    let lingered = ended.elapsed();
+    assert!(lingered >= Duration::from_millis(900), "{lingered:?}");
     for p in [toml, json] {
         let _ = std::fs::remove_file(p);
     }

@@ -291,8 +291,9 @@ impl Runner {
     }
 
     /// Paces the run to `factor` simulated seconds per wall-clock second (1: real time):
-    /// a period that ends ahead of the wall clock waits for it. A `factor` that is not
-    /// finite and positive leaves the run unpaced.
+    /// a period that ends ahead of the wall clock waits for it, and a run that fell behind
+    /// (a slow period) catches up without waiting. A `factor` that is not finite and
+    /// positive leaves the run unpaced.
     pub fn paced(mut self, factor: f64) -> Self {
         self.pace = (factor.is_finite() && factor > 0.0).then_some(factor);
         self

@@ -21,6 +21,8 @@ mcap_protobuf = pytest.importorskip(
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "assets" / "scenarios"
 SCENARIO1 = SCENARIOS / "scenario1_lwr4.toml"
+# /tf every 10 ms: every tenth period at 1 kHz.
+TF_EVERY = 10
 
 # The channels of a run with a passivity observer (crates/sim/src/log.rs) and their schemas.
 SCHEMAS = {
@@ -87,14 +89,14 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
     k = s.steps
     messages, counts, metadata, chunks = decoded_messages(log)
     assert set(messages) == set(SCHEMAS)
-    assert counts == dict.fromkeys(SCHEMAS, k)
+    assert counts == {**dict.fromkeys(SCHEMAS, k), "/tf": len(range(0, k, TF_EVERY))}
     assert chunks == {"zstd"}
     assert metadata["orbhls"]["method"] == "m1"
     assert metadata["orbhls"]["steps"] == str(k)
     stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, msgs in messages.items():
-        assert len(msgs) == k, topic
-        np.testing.assert_array_equal([t for t, _ in msgs], stamps, err_msg=topic)
+        want = stamps[::TF_EVERY] if topic == "/tf" else stamps
+        np.testing.assert_array_equal([t for t, _ in msgs], want, err_msg=topic)
         if topic != "/tf":
             np.testing.assert_array_equal([m.t for _, m in msgs], r["t"], err_msg=topic)
 
@@ -152,7 +154,7 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
         for e in tf.transforms
         if e.parent_frame_id == "world" and e.child_frame_id.startswith("hls/")
     ]
-    np.testing.assert_array_equal(hls_root, r["base_pose"][:, :3, 3])
+    np.testing.assert_array_equal(hls_root, r["base_pose"][::TF_EVERY, :3, 3])
 
 
 def test_read_log_gives_the_run_arrays(short_run):
@@ -162,10 +164,11 @@ def test_read_log_gives_the_run_arrays(short_run):
     assert set(got) == set(SCHEMAS)
     stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, fields in got.items():
+        want = stamps[::TF_EVERY] if topic == "/tf" else stamps
         assert fields["log_time"].dtype == np.uint64
-        np.testing.assert_array_equal(fields["log_time"], stamps, err_msg=topic)
+        np.testing.assert_array_equal(fields["log_time"], want, err_msg=topic)
         for name, column in fields.items():
-            assert len(column) == k, (topic, name)
+            assert len(column) == len(want), (topic, name)
     state = got["/orbital_state"]
     np.testing.assert_array_equal(state["t"], r["t"])
     np.testing.assert_array_equal(state["q"], r["q"])
@@ -184,8 +187,10 @@ def test_read_log_gives_the_run_arrays(short_run):
     assert got["/plant_state"]["momentum_map"].shape == (k, 0)
     assert got["/hls/passivity"]["observed"].shape == (k,)
     tf = got["/tf"]
-    np.testing.assert_array_equal(tf["hls/spacecraft.translation"], r["base_pose"][:, :3, 3])
-    assert tf["hls/spacecraft.rotation"].shape == (k, 4)
+    np.testing.assert_array_equal(
+        tf["hls/spacecraft.translation"], r["base_pose"][::TF_EVERY, :3, 3]
+    )
+    assert tf["hls/spacecraft.rotation"].shape == (len(range(0, k, TF_EVERY)), 4)
     assert set(tf["hls/spacecraft.parent_frame_id"]) == {"world"}
     only = read_log(log, topics=["/obsw_command"])
     assert list(only) == ["/obsw_command"]
@@ -222,15 +227,12 @@ def test_scenario1_log_has_every_channel_every_period(scenario1_log):
     with open(log, "rb") as f:
         s = mcap_reader.make_reader(f).get_summary()
     counts = {s.channels[i].topic: n for i, n in s.statistics.channel_message_counts.items()}
-    assert counts == dict.fromkeys(SCHEMAS, summary["steps"])
+    k = summary["steps"]
+    assert counts == {**dict.fromkeys(SCHEMAS, k), "/tf": len(range(0, k, TF_EVERY))}
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="not met: about 1.5 MB per simulated second, the doubles that change every period "
-    "(about 175 of them, 56 on /tf) do not compress below 6 bytes each (README, The log)",
-)
 def test_scenario1_log_is_within_1_mb_per_simulated_second(scenario1_log):
+    # Measured: 13.8 MB for the 14 s, 0.99 MB per simulated second.
     summary, log = scenario1_log
     seconds = summary["steps"] * summary["dt"]
     size = log.stat().st_size

@@ -601,7 +601,9 @@ def test_mcap_log(tmp_path):
             assert schema.name == topics[topic], topic
             assert schema.encoding == "protobuf"
             assert c.message_encoding == "protobuf"
-            assert summary.statistics.channel_message_counts[c.id] == k, topic
+            # /tf every 10 ms (every tenth period), every other channel every period.
+            want = len(range(0, k, 10)) if topic == "/tf" else k
+            assert summary.statistics.channel_message_counts[c.id] == want, topic
         messages = {topic: [] for topic in topics}
         for schema, channel, message, decoded in reader.iter_decoded_messages():
             assert decoded.DESCRIPTOR.full_name == schema.name
@@ -609,10 +611,10 @@ def test_mcap_log(tmp_path):
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
     assert metadata["orbhls"]["method"] == "m1"
     assert metadata["orbhls"]["steps"] == str(k)
+    stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, msgs in messages.items():
-        assert len(msgs) == k, topic
         times = np.array([m[0] for m in msgs])
-        np.testing.assert_array_equal(times, np.round(r["t"] * 1e9).astype(np.uint64))
+        np.testing.assert_array_equal(times, stamps[::10] if topic == "/tf" else stamps, topic)
     # The log and the series agree.
     state = messages["/orbital_state"]
     np.testing.assert_array_equal(np.array([m.momentum_map for _, m in state]), r["momentum"])
@@ -643,7 +645,9 @@ def test_mcap_log(tmp_path):
         assert np.hypot.reduce([q.x, q.y, q.z, q.w]) == pytest.approx(1.0)
     hls_root = next(e for e in roots if e.child_frame_id.startswith("hls/"))
     p = hls_root.translation
-    np.testing.assert_allclose([p.x, p.y, p.z], r["base_pose"][-1, :3, 3], atol=1e-12)
+    # The last /tf is that of the last period at a multiple of 10 ms.
+    last = (k - 1) // 10 * 10
+    np.testing.assert_allclose([p.x, p.y, p.z], r["base_pose"][last, :3, 3], atol=1e-12)
 
 
 def test_log_that_cannot_be_written_raises(short, tmp_path):

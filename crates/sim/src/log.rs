@@ -1,7 +1,9 @@
 //! MCAP logs of a run, written through the Foxglove SDK: protobuf messages with their
-//! schemas (file descriptor sets the SDK generates), in zstd-compressed chunks, one message
-//! per channel per control period, stamped with the simulated time (`log_time =
-//! publish_time = t` in ns). Every orbhls message also carries `t` (s).
+//! schemas (file descriptor sets the SDK generates), in zstd-compressed chunks with chunk
+//! indexes (no message indexes: a reader decompresses the chunks it needs), one message per
+//! channel per control period (`/tf` every 10 ms of simulated time), stamped with the
+//! simulated time (`log_time = publish_time = t` in ns). Every orbhls message also carries
+//! `t` (s).
 //!
 //! The control loop only copies each period's values; a thread of the log's own encodes,
 //! compresses and writes them, in order (the same run gives the same bytes), behind a
@@ -29,7 +31,9 @@
 //!   empty otherwise);
 //! - `/tf` (`foxglove.FrameTransforms`): the HLS's spacecraft and arm under `hls/`, the
 //!   reference under `reference/`, the facility under `facility/`, all from the frame
-//!   `world`;
+//!   `world`, every 10 ms of simulated time (the period at `t = 0` and then the first period
+//!   at or after each 10 ms): a view's rate, where the states the frames come from are on
+//!   the other channels every period;
 //! - `/contact/power` (`orbhls.ContactPower`): the energy balance of the HLS run and of the
 //!   reference (`hls`, `reference`): the power of the external wrench `power`, its work so
 //!   far `energy_exchanged`, the kinetic energy of the orbital robot `kinetic_energy`, the
@@ -130,6 +134,10 @@ const ZSTD_THREADS: u32 = 2;
 
 /// Chunks of 8 MiB (uncompressed): four zstd jobs each.
 const CHUNK_SIZE: u64 = 8 << 20;
+
+/// `/tf` at most every 10 ms of simulated time (100 Hz): a view's rate, where the states
+/// the frames come from are logged every period.
+const TF_PERIOD_NS: u64 = 10_000_000;
 
 /// Periods queued for the log's thread at most.
 const QUEUE: usize = 256;
@@ -284,7 +292,7 @@ enum Packet {
 fn log_period(
     c: &Channels,
     p: &Period,
-    tf: &FrameTransforms,
+    tf: Option<&FrameTransforms>,
     buf: &mut Vec<u8>,
 ) -> std::result::Result<(), String> {
     let t = p.t_ns;
@@ -304,7 +312,9 @@ fn log_period(
     if let Some(m) = &p.vehicle_link {
         c.vehicle_link.log(m, t, buf)?;
     }
-    c.tf.log(tf, t, buf)?;
+    if let Some(tf) = tf {
+        c.tf.log(tf, t, buf)?;
+    }
     c.power.log(&p.power, t, buf)
 }
 
@@ -317,6 +327,8 @@ struct LogThread {
     live: Option<Arc<Counters>>,
     channels: Channels,
     tf: TransformTree,
+    /// The simulated time from which the next `/tf` is due (ns).
+    next_tf_ns: u64,
     buf: Vec<u8>,
     path: String,
     error: Latch,
@@ -324,8 +336,13 @@ struct LogThread {
 
 impl LogThread {
     fn period(&mut self, p: &Period) -> Result<()> {
-        self.tf.update(&p.frames)?;
-        let tf = self.tf.message(p.t_ns);
+        let tf = if p.t_ns >= self.next_tf_ns {
+            self.next_tf_ns = p.t_ns + TF_PERIOD_NS;
+            self.tf.update(&p.frames)?;
+            Some(self.tf.message(p.t_ns))
+        } else {
+            None
+        };
         log_period(&self.channels, p, tf, &mut self.buf)
             .map_err(|e| output_error(&self.path, e))?;
         if let Some(live) = &self.live {
@@ -439,6 +456,7 @@ impl McapLog {
                     .compression_level(ZSTD_LEVEL)
                     .compression_threads(ZSTD_THREADS)
                     .chunk_size(Some(CHUNK_SIZE))
+                    .emit_message_indexes(false)
                     .profile("");
                 let writer = ctx
                     .mcap_writer_with_options(options)
@@ -465,6 +483,7 @@ impl McapLog {
             live,
             channels,
             tf,
+            next_tf_ns: 0,
             buf: Vec::with_capacity(4096),
             path: p.clone(),
             error: error.clone(),

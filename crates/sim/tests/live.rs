@@ -286,7 +286,8 @@ fn a_viewer_decodes_the_live_channels_the_same_as_the_file() {
         "{}",
         count("/orbital_state")
     );
-    assert!(count("/tf") > 1000, "{}", count("/tf"));
+    // /tf every 10 ms.
+    assert!(count("/tf") > 100, "{}", count("/tf"));
     for (topic, t, msg) in &seen {
         match topic.as_str() {
             "/orbital_state" | "/contact/power" => {

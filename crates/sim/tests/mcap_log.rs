@@ -1,5 +1,5 @@
 //! An MCAP log from a run reads back with the mcap crate: every channel present, one message
-//! per channel per control period stamped with the simulated time, every message decoded
+//! per channel per control period (`/tf` every 10 ms) stamped with the simulated time, every message decoded
 //! with the protobuf schema of its channel, the values equal to the run's own records, and a
 //! summary section with the counts; the chunks are zstd-compressed.
 
@@ -243,16 +243,29 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     expected.push(PASSIVITY_TOPIC);
     expected.sort();
     assert_eq!(topics, expected);
+    // `/tf` at 100 Hz: the periods at t = 0, 10 ms, 20 ms, ...
+    let tf_every = (10_000_000 / dt_ns) as usize;
+    let tf_count = steps.div_ceil(tf_every);
     for (topic, times) in &per_topic {
-        assert_eq!(times.len(), steps, "{topic}");
-        let want: Vec<u64> = (0..steps as u64).map(|k| k * dt_ns).collect();
-        assert_eq!(times, &want, "{topic}: one message per period at t = k dt");
+        let (every, count) = if topic == "/tf" {
+            (tf_every, tf_count)
+        } else {
+            (1, steps)
+        };
+        assert_eq!(times.len(), count, "{topic}");
+        let want: Vec<u64> = (0..count as u64)
+            .map(|k| k * every as u64 * dt_ns)
+            .collect();
+        assert_eq!(times, &want, "{topic}: one message per {every} periods");
     }
     let summary = mcap::read::Summary::read(&logged.bytes)
         .unwrap()
         .expect("a summary section");
     let stats = summary.stats.expect("statistics");
-    assert_eq!(stats.message_count, (steps * (TOPICS.len() + 1)) as u64);
+    assert_eq!(
+        stats.message_count,
+        (steps * TOPICS.len() + tf_count) as u64
+    );
     assert_eq!(stats.channel_count as usize, TOPICS.len() + 1);
     assert!(!summary.chunk_indexes.is_empty());
     for c in &summary.chunk_indexes {

@@ -275,7 +275,9 @@ impl VehicleLink {
             1
         };
         self.timing.arrival(at, gap);
-        let interval = self.last_arrival.map_or(0.0, |l| at.duration_since(l).as_secs_f64());
+        let interval = self
+            .last_arrival
+            .map_or(0.0, |l| at.duration_since(l).as_secs_f64());
         self.last_arrival = Some(at);
         if let Some(p) = self.period.as_mut() {
             p.missed = false;

@@ -274,8 +274,10 @@ def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
         "--fault-seed",
         "7",
     )
-    # The default waits here: the injected faults cost cycles.
-    hls, facility, _ = session(tmp_path, path, faults, ("--out", log))
+    # The default waits here: the injected faults cost cycles. The log also served live
+    # (no viewer connects): the file is the same either way.
+    hls, facility, _ = session(tmp_path, path, faults, ("--out", log, "--live", "127.0.0.1:0"))
+    assert hls["live"]["sent"] == hls["steps"] and hls["live"]["dropped"] == 0, hls["live"]
     injected, arm = facility["injected"], links_of(hls)["arm"]
     p = arm["packets"]
     # Each class was injected, and the HLS end saw it; every cycle run was answered, with the

@@ -374,24 +374,32 @@ fn run(
     );
     print!("{}", table::single(&summary));
     if let Some(p) = summary_path {
-        // The run's summary with the live view's counters as `live`.
-        let mut value = serde_json::to_value(&summary).map_err(|e| SimError::Output {
-            path: p.display().to_string(),
-            message: e.to_string(),
-        })?;
-        if let Some(map) = value.as_object_mut() {
-            map.insert(
-                "live".to_string(),
-                serde_json::to_value(&live_summary).unwrap_or_default(),
-            );
-        }
-        write_json(&p, &value)?;
+        write_json(&p, &with_live_counters(&p, &summary, &live_summary)?)?;
     }
     if let Some(s) = live.live_linger {
         std::thread::sleep(Duration::from_secs_f64(s));
     }
     server.stop();
     Ok(report_faults(&summary))
+}
+
+/// The run's summary with the live view's counters as `live` (for the JSON at `path`).
+fn with_live_counters(
+    path: &Path,
+    summary: &orbhls_sim::metrics::Summary,
+    live: &orbhls_sim::log::live::LiveSummary,
+) -> Result<serde_json::Value, SimError> {
+    let mut value = serde_json::to_value(summary).map_err(|e| SimError::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    if let Some(map) = value.as_object_mut() {
+        map.insert(
+            "live".to_string(),
+            serde_json::to_value(live).unwrap_or_default(),
+        );
+    }
+    Ok(value)
 }
 
 fn compare(

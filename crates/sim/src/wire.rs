@@ -17,7 +17,8 @@ use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario::{self, build};
 use orbhls_sim::SimError;
 
-use crate::{parse_method, report_faults, table, write_json};
+use crate::{parse_method, report_faults, table, with_live_counters, write_json};
+use orbhls_sim::log::live::LiveServer;
 
 /// The real-time settings of a link process's loop.
 #[derive(Args, Debug)]
@@ -138,6 +139,12 @@ pub struct HlsConnect {
     /// Write an MCAP log of the run.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Serve the log's channels live over the Foxglove WebSocket protocol on ADDR (default
+    /// 127.0.0.1:8765), with or without `--out`; without it, a period the log's thread is
+    /// behind on is dropped (counted), never waited for.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1,
+          default_missing_value = orbhls_sim::log::live::DEFAULT_ADDR)]
+    live: Option<String>,
     /// Cycles in a row without a facility reading that stop the run.
     #[arg(long, default_value_t = 5)]
     watchdog: usize,
@@ -278,17 +285,32 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
     let opts = RunOptions {
         method: a.method,
         seed: None,
-        mcap: a.out.clone(),
+        // With `--live` the file is given to the live log.
+        mcap: a.out.clone().filter(|_| a.live.is_none()),
         deterministic: false,
     };
     let mut facility = RemoteFacility::new(n, c.dt, s.steps(), arm)?;
     if let Some(v) = VehicleLinkOptions::for_scenario(&s, a.vehicle, local)? {
         facility = facility.with_vehicle(VehicleLink::new(c.dt, v)?);
     }
-    let runner = Runner::with_facility(&s, &opts, obsw, reference_obsw, Box::new(facility))?;
+    let mut runner = Runner::with_facility(&s, &opts, obsw, reference_obsw, Box::new(facility))?;
+    let server = a.live.as_deref().map(LiveServer::start).transpose()?;
+    if let Some(server) = &server {
+        eprintln!("live: serving ws://{}", server.addr());
+        runner = runner.with_live(&s, a.out.as_deref(), server)?;
+    }
     let rt = apply_realtime(&a.realtime);
     let mut summary = runner.run(|_| {})?;
     summary.realtime = Some(rt);
+    let live = server.map(|server| {
+        let l = server.summary();
+        eprintln!(
+            "live: {} clients, {} periods sent, {} dropped",
+            l.clients, l.sent, l.dropped
+        );
+        server.stop();
+        l
+    });
     print!("{}", table::single(&summary));
     for l in &summary.links {
         println!(
@@ -301,8 +323,10 @@ pub fn hls_connect(a: &HlsConnect) -> Result<bool, SimError> {
             l.missed_cycles
         );
     }
-    if let Some(p) = &a.summary {
-        write_json(p, &summary)?;
+    match (&a.summary, &live) {
+        (Some(p), Some(l)) => write_json(p, &with_live_counters(p, &summary, l)?)?,
+        (Some(p), None) => write_json(p, &summary)?,
+        _ => {}
     }
     Ok(report_faults(&summary))
 }

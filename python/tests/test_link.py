@@ -127,34 +127,36 @@ PATIENT_FACILITY = ("--answer-window", "20")
 PATIENT_HLS = ("--slack", "20", "--obsw-timeout", "20")
 
 
-def session(tmp_path, scenario, facility_args=PATIENT_FACILITY, hls_args=PATIENT_HLS):
-    """The facility and the HLS on loopback; returns both summaries and the HLS's exit code.
+def session(
+    tmp_path,
+    scenario,
+    facility_args=PATIENT_FACILITY,
+    hls_args=PATIENT_HLS,
+    method="m1",
+    vehicle=False,
+):
+    """The facility and the HLS on loopback (with ``vehicle``, over the vehicle link too, the
+    scenario's own method unless ``method``); returns both summaries and the HLS's exit code.
     By default each end waits for the other up to 20 periods (the facility for an answer,
     the HLS for a reading and for its OBSW), so that a stall of this shared machine delays
     the loop rather than costing a cycle; the clock still paces every cycle at 1 kHz."""
     fac_json, hls_json = tmp_path / "facility.json", tmp_path / "hls.json"
-    with Served(
-        "facility",
-        "serve",
-        scenario,
-        "--bind",
-        "127.0.0.1:0",
-        "--wait-s",
-        "20",
-        "--summary",
-        fac_json,
-        *facility_args,
-    ) as facility:
+    bind = ("--bind", "127.0.0.1:0", *(("--vehicle-bind", "127.0.0.1:0") if vehicle else ()))
+    args = (*bind, "--wait-s", "20", "--summary", fac_json, *facility_args)
+    with Served("facility", "serve", scenario, *args) as facility:
+        links = ["--facility", facility.address]
+        if vehicle:
+            line = facility.proc.stdout.readline()
+            assert line.startswith("vehicle listening on "), line
+            links += ["--vehicle", line.split()[-1]]
         hls = subprocess.run(
             [
                 CLI,
                 "hls",
                 "connect",
                 scenario,
-                "--facility",
-                facility.address,
-                "--method",
-                "m1",
+                *links,
+                *(("--method", method) if method else ()),
                 "--summary",
                 hls_json,
                 "--watchdog",
@@ -405,38 +407,8 @@ def short_vehicle_scenario(tmp_path: Path, duration: float) -> Path:
 
 
 def vehicle_session(tmp_path, path, facility_args=PATIENT_FACILITY, hls_args=PATIENT_HLS):
-    """The vehicle facility (arm and vehicle links) and the HLS on loopback; returns both
-    summaries and the HLS's exit code."""
-    fac_json, hls_json = tmp_path / "facility.json", tmp_path / "hls.json"
-    args = ("--bind", "127.0.0.1:0", "--vehicle-bind", "127.0.0.1:0", "--wait-s", "20")
-    with Served("facility", "serve", path, *args, "--summary", fac_json, *facility_args) as f:
-        line = f.proc.stdout.readline()
-        assert line.startswith("vehicle listening on "), line
-        hls = subprocess.run(
-            [
-                CLI,
-                "hls",
-                "connect",
-                path,
-                "--facility",
-                f.address,
-                "--vehicle",
-                line.split()[-1],
-                "--summary",
-                hls_json,
-                "--watchdog",
-                "50",
-                *map(str, hls_args),
-            ],
-            capture_output=True,
-            text=True,
-            timeout=60,
-        )
-        assert f.wait() == 0
-    assert hls.returncode in (0, 3), hls.stderr
-    h, fac = json.loads(hls_json.read_text()), json.loads(fac_json.read_text())
-    check_outcome(h, fac, hls.returncode)
-    return h, fac, hls.returncode
+    """The vehicle facility (arm and vehicle links) and the HLS, with the scenario's method."""
+    return session(tmp_path, path, facility_args, hls_args, method=None, vehicle=True)
 
 
 @needs_cli

@@ -118,7 +118,12 @@ fn read_log(bytes: &[u8]) -> (BTreeMap<String, Vec<u64>>, Vec<FaultRecord>) {
 fn check_faulted_log(bytes: &[u8], k: usize, quantity: &str) -> FaultRecord {
     let (per_topic, faults) = read_log(bytes);
     for topic in TOPICS {
-        let want: Vec<u64> = (0..=k as u64).map(|i| i * 1_000_000).collect();
+        // `/tf` every 10 ms (every tenth period at 1 kHz).
+        let every = if topic == "/tf" { 10 } else { 1 };
+        let want: Vec<u64> = (0..=k as u64)
+            .step_by(every)
+            .map(|i| i * 1_000_000)
+            .collect();
         assert_eq!(
             per_topic[topic], want,
             "{topic}: every period up to the fault"

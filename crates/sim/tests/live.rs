@@ -119,9 +119,18 @@ impl Run {
         }
     }
 
-    /// What the run said on stderr.
+    /// What the run said on stderr, once it has ended: every line up to the pipe's end
+    /// (the reader thread may still be forwarding them when the process has exited).
     fn said(&self) -> String {
-        self.stderr.try_iter().collect::<Vec<_>>().join("\n")
+        let mut lines = Vec::new();
+        let until = Instant::now() + TIMEOUT;
+        while let Some(left) = until.checked_duration_since(Instant::now()) {
+            match self.stderr.recv_timeout(left) {
+                Ok(line) => lines.push(line),
+                Err(_) => break,
+            }
+        }
+        lines.join("\n")
     }
 }
 
@@ -495,6 +504,7 @@ fn an_address_in_use_is_a_clear_error() {
     assert!(said.contains(&format!("cannot serve on {addr}")), "{said}");
     let (mut run, _) = Run::spawn(&[toml.to_str().unwrap(), "--live", "nowhere"]);
     assert_eq!(run.wait().0.code(), Some(1));
-    assert!(run.said().contains("is not an address"));
+    let said = run.said();
+    assert!(said.contains("is not an address"), "{said}");
     let _ = std::fs::remove_file(toml);
 }

@@ -427,7 +427,12 @@ def test_hls_tracks_the_reference(runs):
         assert q_err == pytest.approx(e["q_max"], rel=1e-12)
         dp = np.linalg.norm(r["base_pose"][free, :3, 3] - r["ref_base_pose"][free, :3, 3], axis=1)
         assert dp.max() == pytest.approx(e["base_position_max"], rel=1e-12)
-        assert q_err < 1e-2
+        # Before the push, measured: joints 7.7e-4 (M1) and 7.4e-4 rad (P1), the facility's
+        # model errors and friction through the joint loop both share; the spacecraft 3.1e-6
+        # and 5.9e-6 m, 3.4e-6 and 6.9e-6 rad (crates/sim/tests/scenario1.rs separates the
+        # methods on the whole run, where P1's error has grown).
+        assert q_err < 2e-3
+        assert e["base_position_max"] < 1e-5 and e["base_rotation_max"] < 1e-5, e
     # The OBSW and facility commands are those of the HLS's state.
     m1 = runs["m1"]
     assert np.abs(m1["tau_hat"]).max() > 0.0

@@ -12,6 +12,21 @@ ORBITAL_LWR4 = ASSETS / "orbital_lwr4.urdf"
 ORBITAL_LWR4_600KG = ASSETS / "orbital_lwr4_600kg.urdf"
 TOOL = "tool"
 
+# The channels of the MCAP log every run has (crates/sim/src/log.rs, TOPICS) and their
+# schemas; M1 and M3 add LOG_PASSIVITY.
+LOG_TOPICS = {
+    "/orbital_state": "orbhls.OrbitalState",
+    "/reference_state": "orbhls.OrbitalState",
+    "/obsw_command": "orbhls.ObswCommand",
+    "/facility_command": "orbhls.FacilityCommand",
+    "/measurement": "orbhls.Measurement",
+    "/contact": "orbhls.Contact",
+    "/plant_state": "orbhls.PlantState",
+    "/tf": "foxglove.FrameTransforms",
+    "/contact/power": "orbhls.ContactPower",
+}
+LOG_PASSIVITY = {"/hls/passivity": "orbhls.Passivity"}
+
 
 @pytest.fixture(scope="session")
 def fixed():

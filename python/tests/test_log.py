@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import orbhls
 import pytest
+from conftest import LOG_PASSIVITY, LOG_TOPICS
 from orbhls.log import read_log
 
 mcap_reader = pytest.importorskip(
@@ -24,19 +25,8 @@ SCENARIO1 = SCENARIOS / "scenario1_lwr4.toml"
 # /tf every 10 ms: every tenth period at 1 kHz.
 TF_EVERY = 10
 
-# The channels of a run with a passivity observer (crates/sim/src/log.rs) and their schemas.
-SCHEMAS = {
-    "/orbital_state": "orbhls.OrbitalState",
-    "/reference_state": "orbhls.OrbitalState",
-    "/obsw_command": "orbhls.ObswCommand",
-    "/facility_command": "orbhls.FacilityCommand",
-    "/measurement": "orbhls.Measurement",
-    "/contact": "orbhls.Contact",
-    "/plant_state": "orbhls.PlantState",
-    "/tf": "foxglove.FrameTransforms",
-    "/contact/power": "orbhls.ContactPower",
-    "/hls/passivity": "orbhls.Passivity",
-}
+# The channels of a run with a passivity observer (M1) and their schemas.
+SCHEMAS = {**LOG_TOPICS, **LOG_PASSIVITY}
 
 
 def scenario(directory, source, duration):

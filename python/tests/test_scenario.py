@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import orbhls
 import pytest
-from conftest import ASSETS
+from conftest import ASSETS, LOG_PASSIVITY, LOG_TOPICS
 
 SCENARIOS = sorted((ASSETS / "scenarios").glob("*.toml"))
 LWR4 = ASSETS / "scenarios" / "scenario1_lwr4.toml"
@@ -76,18 +76,7 @@ PASSIVITY = {
 # Entries that measure the computer, not the simulation.
 TIMING_KEYS = {"timing", "wall_time_s"}
 
-# The channels of the MCAP log (crates/sim/src/log.rs, TOPICS) and their schemas.
-TOPICS = {
-    "/orbital_state": "orbhls.OrbitalState",
-    "/reference_state": "orbhls.OrbitalState",
-    "/obsw_command": "orbhls.ObswCommand",
-    "/facility_command": "orbhls.FacilityCommand",
-    "/measurement": "orbhls.Measurement",
-    "/contact": "orbhls.Contact",
-    "/plant_state": "orbhls.PlantState",
-    "/tf": "foxglove.FrameTransforms",
-    "/contact/power": "orbhls.ContactPower",
-}
+TOPICS = LOG_TOPICS
 
 DURATION = 1.0  # s: the shortened Scenario 1
 PUSH_START = 0.7  # s: its first push, moved into the run
@@ -599,7 +588,7 @@ def test_mcap_log(tmp_path):
         summary = reader.get_summary()
         channels = {c.topic: c for c in summary.channels.values()}
         # M1 logs its passivity observer as well.
-        topics = {**TOPICS, "/hls/passivity": "orbhls.Passivity"}
+        topics = {**TOPICS, **LOG_PASSIVITY}
         assert set(channels) == set(topics)
         for topic, c in channels.items():
             schema = summary.schemas[c.schema_id]

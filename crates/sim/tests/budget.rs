@@ -120,13 +120,15 @@ fn bad_rates_are_configuration_errors() {
     }
 }
 
-#[test]
-fn cli_prints_the_table_and_writes_the_json() {
-    let json = temp_path("budget.json");
+/// `orbhls budget` of M1 on scenario 1 at 1 kHz for 50 ms with `extra` arguments: what it
+/// printed and its JSON report (checked by [`check_report`]).
+fn budget_cli(name: &str, extra: &[&str]) -> (String, serde_json::Value) {
+    let json = temp_path(name);
     let out = Command::new(env!("CARGO_BIN_EXE_orbhls"))
         .arg("budget")
         .arg(scenario_path("scenario1_lwr4.toml"))
         .args(["--method", "m1", "--rate", "1000", "--seconds", "0.05"])
+        .args(extra)
         .arg("--json")
         .arg(&json)
         .output()
@@ -136,14 +138,19 @@ fn cli_prints_the_table_and_writes_the_json() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    for row in ["p50", "p99.9", "deadline misses", "page faults", "policy"] {
-        assert!(stdout.contains(row), "row `{row}` missing in\n{stdout}");
-    }
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     std::fs::remove_file(&json).unwrap();
     check_report(&v, 1000.0, 50);
+    (String::from_utf8(out.stdout).unwrap(), v)
+}
+
+#[test]
+fn cli_prints_the_table_and_writes_the_json() {
+    let (stdout, v) = budget_cli("budget.json", &[]);
+    for row in ["p50", "p99.9", "deadline misses", "page faults", "policy"] {
+        assert!(stdout.contains(row), "row `{row}` missing in\n{stdout}");
+    }
     // Memory locking is asked by default: either it is in force or a warning says why not.
     let warnings = v["warnings"].as_array().unwrap();
     assert!(
@@ -160,24 +167,7 @@ fn cli_asks_for_sched_fifo_and_reports_what_it_got() {
     // SCHED_FIFO at priority 10 on CPU 0 for 50 ms: granted where the process may (root with
     // CAP_SYS_NICE, or an RLIMIT_RTPRIO), otherwise ordinary scheduling and a warning naming
     // it; the report says which.
-    let json = temp_path("budget_fifo.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_orbhls"))
-        .arg("budget")
-        .arg(scenario_path("scenario1_lwr4.toml"))
-        .args(["--method", "m1", "--rate", "1000", "--seconds", "0.05"])
-        .args(["--priority", "10", "--cpu", "0", "--json"])
-        .arg(&json)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    std::fs::remove_file(&json).unwrap();
-    check_report(&v, 1000.0, 50);
+    let (_, v) = budget_cli("budget_fifo.json", &["--priority", "10", "--cpu", "0"]);
     let warned = |what: &str| {
         v["warnings"]
             .as_array()

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::{Model, ModelId};
-use crate::spatial::{Force, Inertia, Mat6, Motion, Se3, Vec6};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Mat6, Motion, Se3, Vec6};
 
 /// Workspace for one [`Model`]: allocated once by [`Data::new`], then every algorithm writes
 /// into it without allocating. Per-body vectors are indexed by body (0 = root).
@@ -36,7 +36,7 @@ pub struct Data {
     /// Composite (subtree) inertia of each body, in the root frame.
     pub ycrb: Vec<Inertia>,
     /// ABA: articulated inertia of each body (body frame).
-    pub ia: Vec<Mat6>,
+    pub ia: Vec<ArticulatedInertia>,
     /// ABA: articulated bias force of each body (body frame).
     pub pa: Vec<Vec6>,
     /// ABA: `U = I^A S` of each joint.
@@ -98,7 +98,7 @@ impl Data {
             f: vec![Force::zero(); nb],
             s_o: vec![Motion::zero(); nb],
             ycrb: vec![Inertia::zero(); nb],
-            ia: vec![Mat6::zeros(); nb],
+            ia: vec![ArticulatedInertia::zero(); nb],
             pa: vec![Vec6::zeros(); nb],
             u: vec![Vec6::zeros(); nb],
             d: vec![0.0; nb],

@@ -11,7 +11,7 @@
 use crate::model::JointKind;
 use crate::sincos::sin_cos;
 use crate::spatial::{
-    cross, mul3, mul_add, shift_inertia_blocks, Force, Mat3, Mat6, Motion, Se3, Vec3,
+    cross, mul3, mul_add, rotate_symmetric, ArticulatedInertia, Force, Mat3, Motion, Se3, Vec3,
 };
 
 /// How the pose of a body in its parent is formed and applied (derived by the model builder
@@ -150,21 +150,17 @@ impl JointShape {
         }
     }
 
-    /// `Ad_X^{-T} I Ad_X⁻¹`: a 6x6 (articulated) inertia of the child expressed in the parent.
+    /// `Ad_X^{-T} I Ad_X⁻¹` by blocks: an articulated inertia of the child expressed in the
+    /// parent (the symmetric blocks by six entries each for an axis rotation).
     #[inline(always)]
-    pub(crate) fn act_inertia_matrix(self, x: &Se3, i: &Mat6) -> Mat6 {
-        let (a, b, c) = (
-            i.fixed_view::<3, 3>(0, 0).into_owned(),
-            i.fixed_view::<3, 3>(0, 3).into_owned(),
-            i.fixed_view::<3, 3>(3, 3).into_owned(),
-        );
-        let (a, b, c) = match self {
-            JointShape::AxisRotation { k: 0, .. } => Axis::<0>::rotate_blocks(x, &a, &b, &c),
-            JointShape::AxisRotation { k: 1, .. } => Axis::<1>::rotate_blocks(x, &a, &b, &c),
-            JointShape::AxisRotation { .. } => Axis::<2>::rotate_blocks(x, &a, &b, &c),
-            JointShape::General => return x.act_inertia_matrix(i),
+    pub(crate) fn act_articulated(self, x: &Se3, i: &ArticulatedInertia) -> ArticulatedInertia {
+        let rotated = match self {
+            JointShape::AxisRotation { k: 0, .. } => Axis::<0>::rotate_articulated(x, i),
+            JointShape::AxisRotation { k: 1, .. } => Axis::<1>::rotate_articulated(x, i),
+            JointShape::AxisRotation { .. } => Axis::<2>::rotate_articulated(x, i),
+            JointShape::General => i.rotated(&x.rot),
         };
-        shift_inertia_blocks(&x.trans, &a, &b, &c)
+        rotated.shifted(&x.trans)
     }
 
     /// `Sᵀ F`, the wrench's component along the joint.
@@ -267,15 +263,15 @@ impl<const K: usize> Axis<K> {
         z
     }
 
-    /// The three blocks of a 6x6 inertia rotated by `R_K` (the rotation of `x`).
+    /// The blocks of an articulated inertia rotated by `R_K` (the rotation of `x`).
     #[inline(always)]
-    fn rotate_blocks(x: &Se3, a: &Mat3, b: &Mat3, c: &Mat3) -> (Mat3, Mat3, Mat3) {
+    fn rotate_articulated(x: &Se3, i: &ArticulatedInertia) -> ArticulatedInertia {
         let (cs, sn) = Self::cos_sin(&x.rot);
-        (
-            Self::rotate_block(cs, sn, a),
-            Self::rotate_block(cs, sn, b),
-            Self::rotate_block(cs, sn, c),
-        )
+        ArticulatedInertia {
+            a: rotate_symmetric(K, Self::I, Self::J, cs, sn, &i.a),
+            b: Self::rotate_block(cs, sn, &i.b),
+            c: rotate_symmetric(K, Self::I, Self::J, cs, sn, &i.c),
+        }
     }
 
     /// `m + (0, w e_K)` (a constant index: the twist can stay in registers).
@@ -312,6 +308,7 @@ impl<const K: usize> Axis<K> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spatial::Mat6;
 
     fn placement() -> Se3 {
         Se3::from_translation(Vec3::new(0.1, -0.2, 0.3))
@@ -359,8 +356,15 @@ mod tests {
                 assert!((shape.project(&joint, &f) - joint.project(&f)).abs() < 1e-15);
                 let mut i6 = Mat6::from_fn(|r, c| ((r * 7 + c * 3) as f64).sin());
                 i6 = i6 * i6.transpose() + Mat6::identity();
-                let d = shape.act_inertia_matrix(&x, &i6) - x.act_inertia_matrix(&i6);
+                let blocks = ArticulatedInertia {
+                    a: i6.fixed_view::<3, 3>(0, 0).into_owned(),
+                    b: i6.fixed_view::<3, 3>(0, 3).into_owned(),
+                    c: i6.fixed_view::<3, 3>(3, 3).into_owned(),
+                };
+                let moved = shape.act_articulated(&x, &blocks).to_matrix();
+                let d = moved - x.act_inertia_matrix(&i6);
                 assert!(d.norm() < 1e-14 * i6.norm(), "{d}");
+                assert_eq!(moved, moved.transpose(), "symmetric to the bit");
             }
         }
     }

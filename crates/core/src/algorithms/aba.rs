@@ -9,7 +9,7 @@ use crate::algorithms::{check_q, check_v, gravity_offset};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Mat6, Motion, Se3, Vec6};
+use crate::spatial::{ArticulatedInertia, Force, Motion, Se3, Vec6};
 
 /// Forward dynamics with gravity; result in `data.ddq`.
 pub fn aba(
@@ -35,11 +35,13 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
     let nb = model.nbodies();
     for i in 0..nb {
         let inertia = &model.inertias()[i];
-        data.ia[i] = inertia.to_matrix();
+        data.ia[i] = ArticulatedInertia::from_inertia(inertia);
         data.pa[i] = data.v[i].cross_force(&inertia.apply(&data.v[i])).to_vec6();
         if i > 0 {
-            let s = model.joints()[i].subspace();
-            data.c[i] = data.v[i].cross_motion(&(s * v[model.v_index(i)]));
+            // c = V × S q̇ (four products for an axis rotation).
+            let (joint, qd) = (&model.joints()[i], v[model.v_index(i)]);
+            data.c[i] =
+                model.shapes()[i].add_velocity_product(joint, Motion::zero(), &data.v[i], qd);
         }
     }
     for i in (1..nb).rev() {
@@ -47,41 +49,34 @@ fn articulated_inertias(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) 
         let (u, d, uu) = match model.shapes()[i].axis() {
             // S = ±e_{3+k}: U is a column of I^A, D and u single entries.
             Some((k, sign)) => {
-                let col = 3 + k;
-                let u: Vec6 = data.ia[i].column(col) * sign;
-                (u, data.ia[i][(col, col)], tau_i - sign * data.pa[i][col])
+                let u: Vec6 = data.ia[i].angular_column(k) * sign;
+                (u, data.ia[i].c[(k, k)], tau_i - sign * data.pa[i][3 + k])
             }
             None => {
                 let s = model.joints()[i].subspace().to_vec6();
-                let u = data.ia[i] * s;
+                let u = data.ia[i].mul_vec(&s);
                 (u, s.dot(&u), tau_i - s.dot(&data.pa[i]))
             }
         };
         data.u[i] = u;
         data.d[i] = d;
         data.uu[i] = uu;
-        let ia = articulated_less_joint(&data.ia[i], &u, d);
-        let pa = data.pa[i] + ia * data.c[i].to_vec6() + u * (uu / d);
-        // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a.
+        // I^a = I^A − U Uᵀ / D and p^a = p^A + I^a c + U u / D.
+        let ia = data.ia[i].less_rank_one(&u, d);
+        let pa = data.pa[i] + ia.mul_vec(&data.c[i].to_vec6()) + u * (uu / d);
+        // The parent receives Ad_{li}^{-T} I^a Ad_{li}⁻¹ and Ad_{li}^{-T} p^a; a fixed root
+        // has no use for them (its acceleration is the gravity offset).
         let p = model.parents()[i];
-        data.ia[p] += model.shapes()[i].act_inertia_matrix(&data.li_m_i[i], &ia);
+        if p == 0 && !model.is_floating() {
+            continue;
+        }
         let x = &data.li_m_i[i];
+        let moved = model.shapes()[i].act_articulated(x, &ia);
+        data.ia[p] += moved;
         data.pa[p] += model.shapes()[i]
             .act_force(x, &Force::from_vec6(&pa))
             .to_vec6();
     }
-}
-
-/// `I^a = I^A − U Uᵀ / D`, by entries, each rounded as `(U_r U_c) / D`.
-#[inline(always)]
-fn articulated_less_joint(ia: &Mat6, u: &Vec6, d: f64) -> Mat6 {
-    let mut out = *ia;
-    for c in 0..6 {
-        for r in 0..6 {
-            out[(r, c)] -= u[r] * u[c] / d;
-        }
-    }
-    out
 }
 
 /// Third pass: accelerations from the root out.
@@ -90,6 +85,7 @@ fn accelerations(model: &Model, data: &mut Data, base: &Se3, tau: &[f64]) -> Res
     data.a[0] = if model.is_floating() {
         let rhs = Vec6::from_column_slice(&tau[..6]) - data.pa[0];
         let chol = data.ia[0]
+            .to_matrix()
             .cholesky()
             .ok_or(Error::NotPositiveDefinite("base articulated inertia"))?;
         Motion::from_vec6(&chol.solve(&rhs))

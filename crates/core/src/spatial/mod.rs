@@ -24,6 +24,7 @@ pub type Vec6 = Vector6<f64>;
 /// 6x6 matrix of `f64`.
 pub type Mat6 = Matrix6<f64>;
 
+mod articulated;
 mod exp_log;
 mod force;
 mod inertia;
@@ -35,10 +36,12 @@ mod se3;
 mod se3_act;
 mod skew;
 
+pub(crate) use articulated::rotate_symmetric;
+pub use articulated::ArticulatedInertia;
 pub use exp_log::{exp_se3, exp_so3, log_se3, log_so3};
 pub use force::Force;
 pub use inertia::Inertia;
-pub(crate) use kernels::{cross, mul3, mul_add, shift_inertia_blocks};
+pub(crate) use kernels::{cross, mul3, mul_add};
 pub use motion::Motion;
 pub use se3::Se3;
 pub use skew::{hat3, vee3};

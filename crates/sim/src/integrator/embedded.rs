@@ -172,7 +172,7 @@ impl Embedded {
             } else {
                 self.zs.copy_from_slice(z);
             }
-            let gs = if i == 0 { *g } else { g.compose(&exp_se3(&xi)) };
+            let gs = if i == 0 { *g } else { moved(g, &xi) };
             let (ki, _) = self.k[i * m..].split_at_mut(m);
             let v = field.eval(ts + C[i] * h, &gs, &self.zs, ki)?;
             self.p[i] = field.integrand();
@@ -187,7 +187,12 @@ impl Embedded {
             xi_n += self.kxi[i] * (h * B[i]);
             err_xi += self.kxi[i] * (h * E[i]);
         }
-        let gn = g.compose(&exp_se3(&xi_n)).normalized();
+        // A plant without a moving base (zero twists) keeps its pose as it is.
+        let gn = if xi_n == Motion::zero() {
+            *g
+        } else {
+            moved(g, &xi_n).normalized()
+        };
         for (r, zn) in self.zn.iter_mut().enumerate() {
             let inc: f64 = (0..S).map(|i| B[i] * self.k[i * m + r]).sum();
             *zn = z[r] + h * inc;
@@ -199,6 +204,15 @@ impl Embedded {
         }
         // A non-finite estimate is never accepted.
         Ok((gn, if err.is_nan() { f64::INFINITY } else { err }))
+    }
+}
+
+/// `g exp(ξ)`, and `g` itself for `ξ = 0` (no exponential to form).
+fn moved(g: &Se3, xi: &Motion) -> Se3 {
+    if *xi == Motion::zero() {
+        *g
+    } else {
+        g.compose(&exp_se3(xi))
     }
 }
 

@@ -18,6 +18,11 @@ step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
 step "cargo test"
+# The property suites draw a fresh seed every run; it is printed so a failure can be replayed
+# (PROPTEST_RNG_SEED=N cargo test), and proptest keeps each failing case in the
+# proptest-regressions/ folder beside its suite, which is committed and replayed first.
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-$(od -An -N4 -tu4 /dev/urandom | tr -d ' ')}"
+echo "proptest seed: PROPTEST_RNG_SEED=$PROPTEST_RNG_SEED"
 cargo test
 
 step "Rust example: the M1 step in a user's 1 kHz loop"

@@ -863,3 +863,25 @@ def test_vehicle_series_facility_momentum_and_reference_locked_velocity():
         mu = r["ref_base_twist"][k] + vehicle.mechanical_connection(q) @ qd
         np.testing.assert_allclose(r["ref_locked_velocity"][k], mu, rtol=1e-9, atol=1e-12)
     assert np.linalg.norm(r["ref_locked_velocity"], axis=1).min() > 1e-2
+
+
+def test_vehicle_m3_keeps_the_momentum_map_that_p1_drifts():
+    """Scenario 1 on the admittance vehicle, the 4 s of arm motion before the contact: M3's
+    momentum map is the integrated state and stays where it started to the bit (Theorem 2 with
+    F_e = 0), P1's drifts with its filtered joint accelerations; both follow the reference's
+    spacecraft position to the vehicle servo's lag, which they share (the whole run, the
+    contact included: crates/sim/tests/vehicle_accuracy.rs)."""
+    s = orbhls.Scenario.from_dict(shipped("scenario1_vehicle", duration=4.0), SCENARIOS_DIR)
+    runs = {m: s.run(m) for m in ("m3", "p1")}
+    for r in runs.values():
+        assert not r["contact"].any()
+    m3, p1 = runs["m3"]["momentum"], runs["p1"]["momentum"]
+    assert np.array_equal(m3, np.broadcast_to(m3[0], m3.shape))
+    # Measured: P1 0.0167 (largest component), M3 0.
+    assert np.abs(p1 - p1[0]).max() > 1e-3
+    for m, r in runs.items():
+        e = r["summary"]["tracking_error"]
+        dp = np.linalg.norm(r["base_pose"][:, :3, 3] - r["ref_base_pose"][:, :3, 3], axis=1)
+        assert dp.max() == pytest.approx(e["base_position_max"], rel=1e-12)
+        # Measured: 1.20e-4 m (M3), 1.24e-4 m (P1); 7.4e-5 and 7.7e-5 rad.
+        assert e["base_position_max"] < 2.5e-4 and e["base_rotation_max"] < 1.5e-4, (m, e)

@@ -1,5 +1,6 @@
 """The command line: runs every experiment and writes ``OUT/validation.md`` and
-the figures ``OUT/validation/*.png``."""
+the figures ``OUT/validation/*.png``; a full run then fails when a claim's status or a headline
+figure departs from what ``expected`` says (after writing the report, so it can be read)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pathlib import Path
 from . import cutoff_sweep, delay_sweep, scenario1_fixed, scenario1_vehicle, scenario2, theorems
 from .claims import CLAIMS
 from .context import Context
+from .expected import check
 from .plotting import Figures
 from .report import write
 from .runs import combine, log, run_all, settings
@@ -37,6 +39,15 @@ def generate(out: Path, root: Path, quick: bool = False, jobs: int = 2) -> str:
     log(
         f"wrote {out / 'validation.md'} and {len(ctx.figures.names)} figures in {out / 'validation'}"
     )
+    if not quick:
+        measured = {k: v for s in sections for k, v in s.measured.items()}
+        problems = check(CLAIMS, measured)
+        if problems:
+            raise SystemExit(
+                "the claims table departs from python/orbhls/validation/expected.py:\n  "
+                + "\n  ".join(problems)
+            )
+        log(f"every claim as expected ({len(measured)} claims)")
     return text
 
 

@@ -46,6 +46,13 @@
 //! `dissipated`, and for M3 `port_observed`, `port_damping`, `port_dissipated`, every
 //! period).
 //!
+//! The 3D scene for the Foxglove app's 3D panel (`foxglove.SceneUpdate`, see [`scene`]):
+//! [`SCENE_TOPIC`] (`/scene`), the robots drawn from their URDFs, the vehicle and the client
+//! structure, every entity attached to a frame of `/tf`, at `t = 0` and then every second
+//! of simulated time (the first period at or after each second); and [`WRENCHES_TOPIC`]
+//! (`/scene/wrenches`), the contact points and the contact and F/T wrenches as arrows, with
+//! every `/tf`.
+//!
 //! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
 //! `orbhls.LinkPeriod`: the cycle `seq`, whether it was `missed`, the reading's arrival
 //! interval `interval_us` and the time to its answer `answer_us`, µs), one message per
@@ -64,6 +71,7 @@
 
 pub mod live;
 mod messages;
+pub mod scene;
 mod tf;
 
 use std::collections::BTreeMap;
@@ -76,7 +84,7 @@ use std::sync::mpsc::{self, Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use foxglove::messages::{log::Level, FrameTransforms, Log, Timestamp};
+use foxglove::messages::{log::Level, FrameTransforms, Log, SceneUpdate, Timestamp};
 use foxglove::{
     Context, Encode, McapCompression, McapWriteOptions, McapWriterHandle, PartialMetadata,
     RawChannel,
@@ -90,6 +98,7 @@ use messages::{
     Contact, ContactPower, FacilityCommand, LinkPeriod, Measurement, ObswCommand, Orbhls,
     OrbitalState, Passivity, PlantState, SafetyFault,
 };
+pub use scene::{Scene, SCENE_TOPIC, WRENCHES_TOPIC};
 use tf::Frames;
 pub use tf::TransformTree;
 
@@ -138,6 +147,10 @@ const CHUNK_SIZE: u64 = 8 << 20;
 /// `/tf` at most every 10 ms of simulated time (100 Hz): a view's rate, where the states
 /// the frames come from are logged every period.
 const TF_PERIOD_NS: u64 = 10_000_000;
+
+/// The scene's geometry at most every second of simulated time: a live view that joins late
+/// gets it within a second; a file's reader seeks back to the last one.
+const SCENE_PERIOD_NS: u64 = 1_000_000_000;
 
 /// Periods queued for the log's thread at most.
 const QUEUE: usize = 256;
@@ -233,6 +246,8 @@ struct Channels {
     plant_state: Channel<Orbhls<PlantState>>,
     tf: Channel<FrameTransforms>,
     power: Channel<Orbhls<ContactPower>>,
+    scene: Channel<SceneUpdate>,
+    wrenches: Channel<SceneUpdate>,
     passivity: Channel<Orbhls<Passivity>>,
     link: Channel<Orbhls<LinkPeriod>>,
     vehicle_link: Channel<Orbhls<LinkPeriod>>,
@@ -255,6 +270,8 @@ impl Channels {
             plant_state: Channel::new(ctx, TOPICS[6])?,
             tf: Channel::new(ctx, TOPICS[7])?,
             power: Channel::new(ctx, TOPICS[8])?,
+            scene: Channel::new(ctx, SCENE_TOPIC)?,
+            wrenches: Channel::new(ctx, WRENCHES_TOPIC)?,
             passivity: Channel::new(ctx, PASSIVITY_TOPIC)?,
             link: Channel::new(ctx, LINK_TOPIC)?,
             vehicle_link: Channel::new(ctx, VEHICLE_LINK_TOPIC)?,
@@ -327,8 +344,11 @@ struct LogThread {
     live: Option<Arc<Counters>>,
     channels: Channels,
     tf: TransformTree,
+    scene: Scene,
     /// The simulated time from which the next `/tf` is due (ns).
     next_tf_ns: u64,
+    /// The simulated time from which the scene's geometry is due again (ns).
+    next_scene_ns: u64,
     buf: Vec<u8>,
     path: String,
     error: Latch,
@@ -343,10 +363,28 @@ impl LogThread {
         } else {
             None
         };
+        let due = tf.is_some();
         log_period(&self.channels, p, tf, &mut self.buf)
+            .map_err(|e| output_error(&self.path, e))?;
+        self.scene(p, due)
             .map_err(|e| output_error(&self.path, e))?;
         if let Some(live) = &self.live {
             live.sent.fetch_add(1, Ordering::Relaxed);
+        }
+        Ok(())
+    }
+
+    /// The scene's messages of a period: the geometry when due, the wrenches with `/tf`.
+    fn scene(&mut self, p: &Period, tf: bool) -> std::result::Result<(), String> {
+        let (t, ts) = (p.t_ns, timestamp(p.t_ns).unwrap_or(Timestamp::MAX));
+        if t >= self.next_scene_ns {
+            self.next_scene_ns = t + SCENE_PERIOD_NS;
+            let msg = self.scene.geometry(ts);
+            self.channels.scene.log(msg, t, &mut self.buf)?;
+        }
+        if tf {
+            let msg = self.scene.wrenches(ts, &p.contact.0, &p.measurement.0);
+            self.channels.wrenches.log(msg, t, &mut self.buf)?;
         }
         Ok(())
     }
@@ -415,13 +453,14 @@ fn timestamp(t_ns: u64) -> Option<Timestamp> {
 
 impl McapLog {
     /// Creates the log at `path` with its channels and starts its thread; `tf` names the
-    /// frames.
+    /// frames, `scene` draws them.
     pub fn create(
         path: &Path,
         tf: TransformTree,
+        scene: Scene,
         metadata: &BTreeMap<String, String>,
     ) -> Result<Self> {
-        Self::open(Some(path), None, tf, metadata)
+        Self::open(Some(path), None, tf, scene, metadata)
     }
 
     /// As [`McapLog::create`], the file optional, and with `live` the same messages also
@@ -432,6 +471,7 @@ impl McapLog {
         path: Option<&Path>,
         live: Option<&LiveServer>,
         tf: TransformTree,
+        scene: Scene,
         metadata: &BTreeMap<String, String>,
     ) -> Result<Self> {
         let p = match (path, live) {
@@ -483,7 +523,9 @@ impl McapLog {
             live,
             channels,
             tf,
+            scene,
             next_tf_ns: 0,
+            next_scene_ns: 0,
             buf: Vec::with_capacity(4096),
             path: p.clone(),
             error: error.clone(),

@@ -30,7 +30,7 @@ use crate::error::{Result, SimError};
 use crate::facility::{Facility, SimulatedFacility};
 use crate::integrator::IntegratorStats;
 use crate::log::live::LiveServer;
-use crate::log::{McapLog, StepRecord, TransformTree};
+use crate::log::{McapLog, Scene, StepRecord, TransformTree};
 use crate::metrics::{FaultRecord, Limits, Metrics, Sample, Summary};
 use crate::obsw::{Obsw, ObswOutput};
 use crate::passivity::PassivityTrack;
@@ -227,6 +227,7 @@ impl Runner {
             Some(path) => Some(McapLog::create(
                 path,
                 TransformTree::new(&s.orbital, &s.facility),
+                Scene::of(s)?,
                 &metadata(s, method, seed),
             )?),
             None => None,
@@ -285,6 +286,7 @@ impl Runner {
             mcap,
             Some(live),
             TransformTree::new(&s.orbital, &s.facility),
+            Scene::of(s)?,
             &metadata(s, self.method, self.seed),
         )?);
         Ok(self)

@@ -1,7 +1,8 @@
 //! An MCAP log from a run reads back with the mcap crate: every channel present, one message
 //! per channel per control period (`/tf` every 10 ms) stamped with the simulated time, every message decoded
 //! with the protobuf schema of its channel, the values equal to the run's own records, and a
-//! summary section with the counts; the chunks are zstd-compressed.
+//! summary section with the counts; the chunks are zstd-compressed. The scene's channels:
+//! `/scene/wrenches` with every `/tf`, `/scene` every second.
 
 mod common;
 #[path = "common/log.rs"]
@@ -13,7 +14,7 @@ use common::{scenario_path, temp_path};
 use log_reader::{decode_log, field, flag, list, num, nums, text, Decoded};
 use orbhls_core::hls::Method;
 use orbhls_core::{Force, Motion};
-use orbhls_sim::log::{PASSIVITY_TOPIC, TOPICS};
+use orbhls_sim::log::{PASSIVITY_TOPIC, SCENE_TOPIC, TOPICS, WRENCHES_TOPIC};
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario;
 
@@ -120,6 +121,7 @@ fn schema_of(topic: &str) -> &'static str {
         "/tf" => "foxglove.FrameTransforms",
         "/contact/power" => "orbhls.ContactPower",
         "/hls/passivity" => "orbhls.Passivity",
+        "/scene" | "/scene/wrenches" => "foxglove.SceneUpdate",
         other => panic!("unexpected channel {other}"),
     }
 }
@@ -127,7 +129,7 @@ fn schema_of(topic: &str) -> &'static str {
 /// Checks one message against the run's record of its period.
 fn check_message(d: &Decoded, p: &Period) {
     let m = &d.msg;
-    if d.topic != "/tf" {
+    if !matches!(d.topic.as_str(), "/tf" | "/scene" | "/scene/wrenches") {
         assert_eq!(num(m, "t"), p.t, "{}", d.topic);
     }
     match d.topic.as_str() {
@@ -221,6 +223,14 @@ fn check_message(d: &Decoded, p: &Period) {
                 assert_eq!(sec as u64 * 1_000_000_000 + nsec as u64, d.log_time);
             }
         }
+        "/scene" | "/scene/wrenches" => {
+            let entities = list(m, "entities");
+            assert!(!entities.is_empty(), "{}", d.topic);
+            for e in &entities {
+                assert!(flag(e, "frame_locked"), "{}", text(e, "id"));
+                assert!(!text(e, "frame_id").is_empty());
+            }
+        }
         other => panic!("unexpected channel {other}"),
     }
 }
@@ -240,17 +250,20 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     let topics: Vec<&str> = per_topic.keys().map(|s| s.as_str()).collect();
     // M1 and M3 log their passivity observer as well.
     let mut expected: Vec<&str> = TOPICS.to_vec();
-    expected.push(PASSIVITY_TOPIC);
+    expected.extend([PASSIVITY_TOPIC, SCENE_TOPIC, WRENCHES_TOPIC]);
     expected.sort();
     assert_eq!(topics, expected);
     // `/tf` at 100 Hz: the periods at t = 0, 10 ms, 20 ms, ...
     let tf_every = (10_000_000 / dt_ns) as usize;
     let tf_count = steps.div_ceil(tf_every);
+    // `/scene` every second.
+    let scene_every = (1_000_000_000 / dt_ns) as usize;
+    let scene_count = steps.div_ceil(scene_every);
     for (topic, times) in &per_topic {
-        let (every, count) = if topic == "/tf" {
-            (tf_every, tf_count)
-        } else {
-            (1, steps)
+        let (every, count) = match topic.as_str() {
+            "/tf" | "/scene/wrenches" => (tf_every, tf_count),
+            "/scene" => (scene_every, scene_count),
+            _ => (1, steps),
         };
         assert_eq!(times.len(), count, "{topic}");
         let want: Vec<u64> = (0..count as u64)
@@ -264,9 +277,9 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     let stats = summary.stats.expect("statistics");
     assert_eq!(
         stats.message_count,
-        (steps * TOPICS.len() + tf_count) as u64
+        (steps * TOPICS.len() + 2 * tf_count + scene_count) as u64
     );
-    assert_eq!(stats.channel_count as usize, TOPICS.len() + 1);
+    assert_eq!(stats.channel_count as usize, TOPICS.len() + 3);
     assert!(!summary.chunk_indexes.is_empty());
     for c in &summary.chunk_indexes {
         assert_eq!(c.compression, "zstd", "compressed chunks");

@@ -224,7 +224,7 @@ pub struct Measurement {
     t: f64,
     q: Vec<f64>,
     qd: Vec<f64>,
-    f_e: [f64; 6],
+    pub(crate) f_e: [f64; 6],
     vehicle: Option<Vehicle>,
 }
 
@@ -241,8 +241,8 @@ pub(crate) fn measurement(t: f64, r: &Reading) -> Orbhls<Measurement> {
 /// One side's contact.
 #[derive(Clone, Copy, Debug, Encode)]
 pub struct ContactSide {
-    wrench: [f64; 6],
-    active: bool,
+    pub(crate) wrench: [f64; 6],
+    pub(crate) active: bool,
     touching: bool,
     pushing: bool,
     depth: f64,
@@ -264,8 +264,8 @@ fn side(c: &(Force, ContactStatus)) -> ContactSide {
 #[derive(Encode)]
 pub struct Contact {
     t: f64,
-    facility: ContactSide,
-    reference: ContactSide,
+    pub(crate) facility: ContactSide,
+    pub(crate) reference: ContactSide,
 }
 
 pub(crate) fn contact(r: &StepRecord) -> Orbhls<Contact> {

@@ -1,4 +1,8 @@
-//! `foxglove.FrameTransforms` of the HLS's orbital robot, the reference and the facility.
+//! `foxglove.FrameTransforms` of the HLS's orbital robot, the reference and the facility:
+//! every body of each model under its prefix, and every other named frame of the model (the
+//! links that fixed joints merge into their parent body, `link_0` on the spacecraft, the
+//! `tool` on `link_7`) at its constant placement on its body, so that every URDF link has
+//! its frame (the scene draws them, see [`super::scene`]).
 
 use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
 use orbhls_core::algorithms::forward_kinematics;
@@ -95,6 +99,14 @@ impl TransformTree {
         entries.push(entry("world".into(), name(0)));
         for i in 1..m.nbodies() {
             entries.push(entry(name(m.parents()[i]), name(i)));
+        }
+        // The other frames: constant, set once.
+        for f in m.frames() {
+            if f.name != m.body_names()[f.body] {
+                let mut e = entry(name(f.body), format!("{prefix}/{}", f.name));
+                set(&mut e, &f.placement);
+                entries.push(e);
+            }
         }
         self.trees.push(Tree {
             model: m.clone(),

@@ -20,6 +20,17 @@ a column per element. A field that no message of a channel has (``vehicle`` on a
 facility) is not in the dict; an optional field that some messages lack is NaN there.
 ``/tf`` (``foxglove.FrameTransforms``) is given per frame: ``FRAME.translation`` (k, 3),
 ``FRAME.rotation`` (k, 4, ``x, y, z, w``) and ``FRAME.parent_frame_id`` (k,).
+
+The scene (``/scene`` and ``/scene/wrenches``, ``foxglove.SceneUpdate``) is given per
+entity: ``ENTITY.frame_id`` (k,), ``ENTITY.frame_locked`` (k,) and each primitive's fields
+under ``ENTITY.KIND.J.`` (``KIND`` one of ``arrows``, ``cubes``, ``spheres``, ``cylinders``,
+``models``, ``J`` its index), Foxglove's vectors, quaternions and colours as arrays::
+
+    log["/scene/wrenches"]["facility/ft_force.arrows.0.pose.orientation"]  # (k, 4)
+    log["/scene/wrenches"]["facility/ft_force.arrows.0.shaft_length"]      # (k,), m
+    log["/scene"]["hls/link_1.cylinders.0.size"]                            # (k, 3), m
+
+A message without that primitive (an arrow not drawn) is NaN there.
 """
 
 from __future__ import annotations
@@ -33,6 +44,14 @@ import numpy as np
 __all__ = ["read_log"]
 
 _TF_SCHEMA = "foxglove.FrameTransforms"
+_SCENE_SCHEMA = "foxglove.SceneUpdate"
+# Foxglove's small messages given as arrays, their fields in order.
+_VECTORS = {
+    "foxglove.Vector3": ("x", "y", "z"),
+    "foxglove.Point3": ("x", "y", "z"),
+    "foxglove.Quaternion": ("x", "y", "z", "w"),
+    "foxglove.Color": ("r", "g", "b", "a"),
+}
 
 
 def _repeated(field: Any) -> bool:
@@ -47,7 +66,11 @@ def _flatten(msg: Any, prefix: str, out: dict[str, Any]) -> None:
     for field in msg.DESCRIPTOR.fields:
         name = prefix + field.name
         value = getattr(msg, field.name)
-        if field.type == field.TYPE_MESSAGE:
+        vector = field.message_type is not None and _VECTORS.get(field.message_type.full_name)
+        if vector and not _repeated(field):
+            if msg.HasField(field.name):
+                out[name] = [getattr(value, k) for k in vector]
+        elif field.type == field.TYPE_MESSAGE:
             if _repeated(field):
                 for i, m in enumerate(value):
                     _flatten(m, f"{name}.{i}.", out)
@@ -68,6 +91,16 @@ def _frames(msg: Any, out: dict[str, Any]) -> None:
         out[f"{e.child_frame_id}.translation"] = [p.x, p.y, p.z]
         out[f"{e.child_frame_id}.rotation"] = [r.x, r.y, r.z, r.w]
         out[f"{e.child_frame_id}.parent_frame_id"] = e.parent_frame_id
+
+
+def _entities(msg: Any, out: dict[str, Any]) -> None:
+    """A `foxglove.SceneUpdate` per entity."""
+    for e in msg.entities:
+        leaves: dict[str, Any] = {}
+        _flatten(e, "", leaves)
+        for name, value in leaves.items():
+            if name != "id" and not name.startswith(("timestamp.", "lifetime.")):
+                out[f"{e.id}.{name}"] = value
 
 
 def _column(values: list[Any]) -> np.ndarray:
@@ -129,6 +162,8 @@ def read_log(
             leaves: dict[str, Any] = {}
             if schema is not None and schema.name == _TF_SCHEMA:
                 _frames(decoded, leaves)
+            elif schema is not None and schema.name == _SCENE_SCHEMA:
+                _entities(decoded, leaves)
             else:
                 _flatten(decoded, "", leaves)
             rows.setdefault(channel.topic, []).append(leaves)

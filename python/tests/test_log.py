@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import orbhls
 import pytest
-from conftest import LOG_PASSIVITY, LOG_TOPICS
+from conftest import LOG_PASSIVITY, LOG_TOPICS, log_counts, log_stamps
 from orbhls.log import read_log
 
 mcap_reader = pytest.importorskip(
@@ -79,15 +79,15 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
     k = s.steps
     messages, counts, metadata, chunks = decoded_messages(log)
     assert set(messages) == set(SCHEMAS)
-    assert counts == {**dict.fromkeys(SCHEMAS, k), "/tf": len(range(0, k, TF_EVERY))}
+    assert counts == log_counts(SCHEMAS, k)
     assert chunks == {"zstd"}
     assert metadata["orbhls"]["method"] == "m1"
     assert metadata["orbhls"]["steps"] == str(k)
     stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, msgs in messages.items():
-        want = stamps[::TF_EVERY] if topic == "/tf" else stamps
+        want = log_stamps(topic, stamps)
         np.testing.assert_array_equal([t for t, _ in msgs], want, err_msg=topic)
-        if topic != "/tf":
+        if SCHEMAS[topic].startswith("orbhls."):
             np.testing.assert_array_equal([m.t for _, m in msgs], r["t"], err_msg=topic)
 
     def rows(topic, get):
@@ -154,7 +154,7 @@ def test_read_log_gives_the_run_arrays(short_run):
     assert set(got) == set(SCHEMAS)
     stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, fields in got.items():
-        want = stamps[::TF_EVERY] if topic == "/tf" else stamps
+        want = log_stamps(topic, stamps)
         assert fields["log_time"].dtype == np.uint64
         np.testing.assert_array_equal(fields["log_time"], want, err_msg=topic)
         for name, column in fields.items():
@@ -218,11 +218,12 @@ def test_scenario1_log_has_every_channel_every_period(scenario1_log):
         s = mcap_reader.make_reader(f).get_summary()
     counts = {s.channels[i].topic: n for i, n in s.statistics.channel_message_counts.items()}
     k = summary["steps"]
-    assert counts == {**dict.fromkeys(SCHEMAS, k), "/tf": len(range(0, k, TF_EVERY))}
+    assert counts == log_counts(SCHEMAS, k)
 
 
 def test_scenario1_log_is_within_1_mb_per_simulated_second(scenario1_log):
-    # Measured: 13.8 MB for the 14 s, 0.99 MB per simulated second.
+    # Measured: 13.94 MB for the 14 s, 0.996 MB per simulated second (13.81 MB, 0.986 MB
+    # before the scene's channels and the fixed links' frames of /tf).
     summary, log = scenario1_log
     seconds = summary["steps"] * summary["dt"]
     size = log.stat().st_size

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import orbhls
 import pytest
-from conftest import ASSETS, LOG_PASSIVITY, LOG_TOPICS
+from conftest import ASSETS, LOG_PASSIVITY, LOG_TOPICS, log_counts, log_stamps
 
 SCENARIOS = sorted((ASSETS / "scenarios").glob("*.toml"))
 LWR4 = ASSETS / "scenarios" / "scenario1_lwr4.toml"
@@ -596,7 +596,7 @@ def test_mcap_log(tmp_path):
             assert schema.encoding == "protobuf"
             assert c.message_encoding == "protobuf"
             # /tf every 10 ms (every tenth period), every other channel every period.
-            want = len(range(0, k, 10)) if topic == "/tf" else k
+            want = log_counts([topic], k)[topic]
             assert summary.statistics.channel_message_counts[c.id] == want, topic
         messages = {topic: [] for topic in topics}
         for schema, channel, message, decoded in reader.iter_decoded_messages():
@@ -608,7 +608,7 @@ def test_mcap_log(tmp_path):
     stamps = np.round(r["t"] * 1e9).astype(np.uint64)
     for topic, msgs in messages.items():
         times = np.array([m[0] for m in msgs])
-        np.testing.assert_array_equal(times, stamps[::10] if topic == "/tf" else stamps, topic)
+        np.testing.assert_array_equal(times, log_stamps(topic, stamps), topic)
     # The log and the series agree.
     state = messages["/orbital_state"]
     np.testing.assert_array_equal(np.array([m.momentum_map for _, m in state]), r["momentum"])

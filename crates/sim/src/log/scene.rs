@@ -6,15 +6,19 @@
 //!   time (a view that joins a live run late gets it within a second): the HLS's orbital
 //!   robot (`hls/LINK`), the reference robot as a translucent ghost in the same place
 //!   (`reference/LINK`) and the facility arm (`facility/LINK`), one entity per URDF link
-//!   (see [`robot`] for how a link is drawn); the spacecraft as the box of its inertia
-//!   (`hls/spacecraft`, `reference/spacecraft`); the vehicle of a vehicle facility
-//!   (`vehicle`, on the facility's root frame: the impedance vehicle as the box of the
+//!   (a link by its visual geometry, else its collision geometry, else capsules between its
+//!   frame and its child links' frames); the spacecraft as the box of its inertia
+//!   (`hls/spacecraft`, `reference/spacecraft`), translucent, so that what lies inside it
+//!   (the facility arm's base) shows; the vehicle of a vehicle facility (`vehicle`, on the
+//!   facility's root frame: the impedance vehicle as the box of the
 //!   inertia of `facility.vehicle_body`, the admittance vehicle as a flange disc, 0.25 m
 //!   across and 0.05 m thick, under the arm's base); and the client structure of
 //!   `[contact]` (`client`, frame `world`: a box as given, a plane as a 1.5 m square plate
-//!   1 cm thick behind its surface).
+//!   1 cm thick behind its surface, centred on the projection of the spacecraft's initial
+//!   position `orbital.base_xyz`).
 //! - [`WRENCHES_TOPIC`] (`/scene/wrenches`): the contact points and the contact and F/T
-//!   wrenches as arrows, with every `/tf` (see [`wrenches`] for the scale).
+//!   wrenches as arrows, with every `/tf`: [`FORCE_SCALE`] m per N, [`MOMENT_SCALE`] m per
+//!   N m, no arrow below the F/T sensor's contact thresholds.
 
 mod links;
 mod primitives;
@@ -42,21 +46,27 @@ pub const SCENE_TOPIC: &str = "/scene";
 /// The channel of the contact points and wrenches.
 pub const WRENCHES_TOPIC: &str = "/scene/wrenches";
 
+// The capsules' radii (m): the HLS's orbital robot about half the LWR-4's link radius, the
+// facility arm inside it where the two coincide (as they do on a vehicle facility), the ghost
+// around both, so that where the HLS's robot leaves the reference's it shows.
 const HLS: Style = Style {
     color: [0.25, 0.5, 0.85, 1.0],
-    body: [0.85, 0.7, 0.3, 1.0],
+    body: [0.85, 0.7, 0.3, 0.3],
+    radius: 0.035,
     own_colors: true,
     override_mesh: false,
 };
 const REFERENCE: Style = Style {
     color: [0.85, 0.85, 0.85, 0.3],
-    body: [0.85, 0.85, 0.85, 0.2],
+    body: [0.85, 0.85, 0.85, 0.15],
+    radius: 0.045,
     own_colors: false,
     override_mesh: true,
 };
 const FACILITY: Style = Style {
     color: [0.95, 0.55, 0.15, 1.0],
     body: [0.5, 0.5, 0.55, 1.0],
+    radius: 0.03,
     own_colors: true,
     override_mesh: false,
 };
@@ -200,7 +210,9 @@ fn client(s: &Scenario) -> Option<SceneEntity> {
             let n = Vector3::from(c.normal).normalize();
             let (side, thick) = PLATE;
             let z = primitives::z_to(&n);
-            let at = Vector3::from(c.point) - n * (thick / 2.0);
+            let p = Vector3::from(c.point);
+            let base = Vector3::from(s.config.orbital.base_xyz);
+            let at = base - n * (n.dot(&(base - p)) + thick / 2.0);
             (Se3::new(z, at), [side, side, thick])
         }
     };

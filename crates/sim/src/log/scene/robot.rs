@@ -11,10 +11,6 @@ use nalgebra::Vector3;
 use super::links::Link;
 use super::primitives;
 
-/// The radius of the capsules between link frames (m), about half the LWR-4's link radius
-/// so that the joints' spheres stand out of the links.
-pub(crate) const CAPSULE_RADIUS: f64 = 0.035;
-
 /// How one robot is drawn.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Style {
@@ -22,6 +18,8 @@ pub(crate) struct Style {
     pub color: [f64; 4],
     /// The colour of the spacecraft's box.
     pub body: [f64; 4],
+    /// The radius of the capsules between link frames (m).
+    pub radius: f64,
     /// Whether the URDF's materials colour its visuals (else `color` does).
     pub own_colors: bool,
     /// Whether `color` overrides the meshes' own colours.
@@ -68,10 +66,10 @@ pub(crate) fn entities(
         } else {
             let origin = Vector3::zeros();
             for child in &l.children {
-                primitives::capsule(&mut e, &origin, child, CAPSULE_RADIUS, style.color);
+                primitives::capsule(&mut e, &origin, child, style.radius, style.color);
             }
             if l.children.is_empty() {
-                primitives::ball(&mut e, &origin, CAPSULE_RADIUS, style.color);
+                primitives::ball(&mut e, &origin, style.radius, style.color);
             }
             if let (Some(i), true) = (&l.inertial, box_link == Some(l.name.as_str())) {
                 primitives::body_box(&mut e, i, style.body);

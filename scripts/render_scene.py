@@ -22,6 +22,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 from orbhls.log import read_log  # noqa: E402
 
@@ -110,9 +111,9 @@ def placed(g, pts):
 
 
 def cube(g, p):
-    """Each face split in 4 x 4, so that the faces sort by depth with their neighbours."""
+    """Each face split in 8 x 8, so that the faces sort by depth with their neighbours."""
     half = np.asarray(p["size"], float) / 2.0
-    s = np.linspace(-1.0, 1.0, 5)
+    s = np.linspace(-1.0, 1.0, 9)
     a, b = np.meshgrid(s, s, indexing="ij")
     one = np.ones_like(a)
     faces = []
@@ -157,6 +158,23 @@ def arrow(g, p):
     return revolved(along_x, radius, [0.0, 0.0, shaft, shaft, shaft + head], n=10)
 
 
+# The legend's names of the entities (by id, else by the id's first part).
+LABELS = {
+    "hls": "HLS's orbital robot",
+    "reference": "reference (ghost)",
+    "facility": "facility arm",
+    "vehicle": "vehicle",
+    "client": "client structure",
+    "facility/contact_point": "contact point",
+    "reference/contact_point": "reference contact point",
+    "facility/contact_force": "contact force",
+    "facility/contact_moment": "contact moment",
+    "facility/ft_force": "F/T force",
+    "facility/ft_moment": "F/T moment",
+    "reference/contact_force": "reference contact force",
+    "reference/contact_moment": "reference contact moment",
+}
+
 SHAPES = {"cubes": cube, "spheres": sphere, "cylinders": cylinder, "arrows": arrow}
 
 
@@ -172,7 +190,7 @@ def render(log_path, t, out, elev=20.0, azim=-60.0, centre=None, half=None):
     fig = plt.figure(figsize=(8, 7))
     ax = fig.add_subplot(projection="3d")
     # One collection of every face, so that they are drawn by depth (painter's algorithm).
-    faces, colors, marks = [], [], []
+    faces, colors, marks, legend = [], [], [], {}
     drawn = 0
     for topic in ("/scene", "/scene/wrenches"):
         fields = log[topic]
@@ -187,17 +205,32 @@ def render(log_path, t, out, elev=20.0, azim=-60.0, centre=None, half=None):
             shape = SHAPES[kind](g, p)
             faces += shape
             colors += [color(p)] * len(shape)
-    ax.add_collection3d(
-        Poly3DCollection(faces, facecolors=colors, edgecolors="none", linewidths=0),
-        axlim_clip=True,
-    )
-    for at, name in marks:
-        ax.scatter(*at, marker="x", color="k")
-        ax.text(*at, name, fontsize=6)
+            label = LABELS.get(entity, LABELS.get(entity.split("/")[0], entity))
+            if kind == "cubes" and entity.endswith("/spacecraft"):
+                label += ": spacecraft"
+            legend.setdefault(label, color(p))
     points = np.concatenate(faces + [np.array([m[0] for m in marks]).reshape(-1, 3)])
     lo, hi = points.min(axis=0), points.max(axis=0)
     centre = (lo + hi) / 2.0 if centre is None else np.asarray(centre, float)
     half = max(np.max(hi - lo) / 2.0, 0.1) * 1.05 if half is None else half
+    # The faces in the view only (their centres in its cube).
+    inside = [np.all(np.abs(f.mean(axis=0) - centre) <= half) for f in faces]
+    ax.add_collection3d(
+        Poly3DCollection(
+            [f for f, keep in zip(faces, inside, strict=True) if keep],
+            facecolors=[c for c, keep in zip(colors, inside, strict=True) if keep],
+            edgecolors="none",
+            linewidths=0,
+        )
+    )
+    ax.legend(
+        handles=[Patch(facecolor=c, label=label) for label, c in legend.items()],
+        loc="upper left",
+        fontsize=7,
+    )
+    for at, name in marks:
+        ax.scatter(*at, marker="x", color="k")
+        ax.text(*at, name, fontsize=6)
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)

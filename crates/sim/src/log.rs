@@ -31,7 +31,8 @@
 //!   empty otherwise);
 //! - `/tf` (`foxglove.FrameTransforms`): the HLS's spacecraft and arm under `hls/`, the
 //!   reference under `reference/`, the facility under `facility/`, all from the frame
-//!   `world`, every 10 ms of simulated time (the period at `t = 0` and then the first period
+//!   `world`, a frame for every URDF link (those of fixed joints, `link_0` and `tool`, at
+//!   their constant placements), every 10 ms of simulated time (the period at `t = 0` and then the first period
 //!   at or after each 10 ms): a view's rate, where the states the frames come from are on
 //!   the other channels every period;
 //! - `/contact/power` (`orbhls.ContactPower`): the energy balance of the HLS run and of the

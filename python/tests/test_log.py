@@ -88,7 +88,8 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
         want = log_stamps(topic, stamps)
         np.testing.assert_array_equal([t for t, _ in msgs], want, err_msg=topic)
         if SCHEMAS[topic].startswith("orbhls."):
-            np.testing.assert_array_equal([m.t for _, m in msgs], r["t"], err_msg=topic)
+            times = log_stamps(topic, r["t"])
+            np.testing.assert_array_equal([m.t for _, m in msgs], times, err_msg=topic)
 
     def rows(topic, get):
         return np.array([get(m) for _, m in messages[topic]])
@@ -127,6 +128,20 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
     assert np.all(np.isfinite(rows(power, lambda m: m.hls.kinetic_energy)))
     assert np.all(np.isfinite(rows(power, lambda m: m.reference.energy_exchanged)))
     assert np.all(np.isfinite(rows("/hls/passivity", lambda m: m.observed)))
+    # /safety/state: running, within the limits, the commanded torques' usage that of
+    # /facility_command's torques against 1.5 times assets/lwr4.urdf's efforts (the default
+    # safety.torque_scale).
+    safety = "/safety/state"
+    assert np.all(rows(safety, lambda m: m.state) == 0)
+    qd_usage = rows(safety, lambda m: m.qd_usage)
+    assert np.all((qd_usage > 0.0) & (qd_usage < 1.0))
+    effort = 1.5 * np.array([200.0, 200.0, 100.0, 100.0, 100.0, 30.0, 30.0])
+    tau = rows("/facility_command", lambda m: list(m.tau))[::10]
+    want = np.abs(tau / effort).max(axis=1)
+    np.testing.assert_allclose(rows(safety, lambda m: m.tau_usage), want, rtol=1e-7)
+    np.testing.assert_array_equal(
+        rows(safety, lambda m: m.tau_joint), np.abs(tau / effort).argmax(axis=1)
+    )
     # /tf: the three trees from `world`, the HLS's spacecraft at its pose, unit quaternions,
     # every entry stamped with its message's time.
     for t_ns, tf in messages["/tf"]:

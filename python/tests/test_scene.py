@@ -343,7 +343,7 @@ def test_the_layout_references_topics_and_fields_of_a_run(tmp_path):
     assert any(p.startswith("/orbital_state.momentum_map") for p in paths)
     assert any(p.startswith("/orbital_state.v_b") for p in paths)
     assert any(p.startswith("/contact.facility.wrench") for p in paths)
-    assert any(p.startswith("/safety/fault.") for p in paths)
+    assert any(p.startswith("/safety/state.") for p in paths)
     # A run that faults has every channel (the faults' ones from the fault on).
     fault = '\n[[fault]]\nkind = "nan_measurement"\nt = 0.03\njoint = 4\n'
     s = scenario(tmp_path, SCENARIOS / "scenario1_lwr4.toml", 0.05, extra=fault)

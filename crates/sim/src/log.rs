@@ -54,6 +54,13 @@
 //! (`/scene/wrenches`), the contact points and the contact and F/T wrenches as arrows, with
 //! every `/tf`.
 //!
+//! The safety supervisor's state, [`SAFETY_STATE_TOPIC`] (`/safety/state`, schema
+//! `orbhls.SafetyState`: `t`; `state`, 0 running, 1 holding (the arm link's reading missed,
+//! the safe command sent), 2 stopped at a fault; `qd_usage` and `qd_joint`, the largest
+//! `|q̇ᵢ| / q̇ᵢ,max` of the measured joint velocities and its joint; `tau_usage` and
+//! `tau_joint`, the same for the commanded torques against the supervisor's limits), with
+//! every `/tf`, and once more at a fault (see [`safety_state`]).
+//!
 //! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
 //! `orbhls.LinkPeriod`: the cycle `seq`, whether it was `missed`, the reading's arrival
 //! interval `interval_us` and the time to its answer `answer_us`, µs), one message per
@@ -72,6 +79,7 @@
 
 pub mod live;
 mod messages;
+pub mod safety_state;
 pub mod scene;
 mod tf;
 
@@ -99,6 +107,8 @@ use messages::{
     Contact, ContactPower, FacilityCommand, LinkPeriod, Measurement, ObswCommand, Orbhls,
     OrbitalState, Passivity, PlantState, SafetyFault,
 };
+pub use safety_state::SAFETY_STATE_TOPIC;
+use safety_state::{SafetyState, HOLDING, RUNNING, STOPPED};
 pub use scene::{Scene, SCENE_TOPIC, WRENCHES_TOPIC};
 use tf::Frames;
 pub use tf::TransformTree;
@@ -249,6 +259,7 @@ struct Channels {
     power: Channel<Orbhls<ContactPower>>,
     scene: Channel<SceneUpdate>,
     wrenches: Channel<SceneUpdate>,
+    safety: Channel<Orbhls<SafetyState>>,
     passivity: Channel<Orbhls<Passivity>>,
     link: Channel<Orbhls<LinkPeriod>>,
     vehicle_link: Channel<Orbhls<LinkPeriod>>,
@@ -273,6 +284,7 @@ impl Channels {
             power: Channel::new(ctx, TOPICS[8])?,
             scene: Channel::new(ctx, SCENE_TOPIC)?,
             wrenches: Channel::new(ctx, WRENCHES_TOPIC)?,
+            safety: Channel::new(ctx, SAFETY_STATE_TOPIC)?,
             passivity: Channel::new(ctx, PASSIVITY_TOPIC)?,
             link: Channel::new(ctx, LINK_TOPIC)?,
             vehicle_link: Channel::new(ctx, VEHICLE_LINK_TOPIC)?,
@@ -284,6 +296,7 @@ impl Channels {
 
 /// One period's messages, copied from its record.
 struct Period {
+    t: f64,
     t_ns: u64,
     state: Orbhls<OrbitalState>,
     reference: Orbhls<OrbitalState>,
@@ -350,6 +363,10 @@ struct LogThread {
     next_tf_ns: u64,
     /// The simulated time from which the scene's geometry is due again (ns).
     next_scene_ns: u64,
+    /// The last period's measured joint velocities and commanded torques, for the state
+    /// at a fault.
+    last_qd: Vec<f64>,
+    last_tau: Vec<f64>,
     buf: Vec<u8>,
     path: String,
     error: Latch,
@@ -386,7 +403,14 @@ impl LogThread {
         if tf {
             let msg = self.scene.wrenches(ts, &p.contact.0, &p.measurement.0);
             self.channels.wrenches.log(msg, t, &mut self.buf)?;
+            let missed = p.link.as_ref().is_some_and(|l| l.0.missed);
+            let state = if missed { HOLDING } else { RUNNING };
+            let (qd, tau) = (&p.measurement.0.qd, &p.facility.0.tau);
+            let msg = self.scene.gauge().state(p.t, state, qd, tau);
+            self.channels.safety.log(&msg, t, &mut self.buf)?;
         }
+        self.last_qd.clone_from(&p.measurement.0.qd);
+        self.last_tau.clone_from(&p.facility.0.tau);
         Ok(())
     }
 
@@ -400,10 +424,13 @@ impl LogThread {
                 }
                 Packet::Fault(fault, line, t, done) => {
                     let c = &self.channels;
+                    let (qd, tau) = (&self.last_qd, &self.last_tau);
+                    let stopped = self.scene.gauge().state(t as f64 * 1e-9, STOPPED, qd, tau);
                     let logged = c
                         .fault
                         .log(&fault, t, &mut self.buf)
                         .and_then(|()| c.log.log(&line, t, &mut self.buf))
+                        .and_then(|()| c.safety.log(&stopped, t, &mut self.buf))
                         .map_err(|e| output_error(&self.path, e))
                         .and_then(|()| match self.writer.as_mut() {
                             Some(w) => w.flush().map_err(|e| output_error(&self.path, e)),
@@ -527,6 +554,8 @@ impl McapLog {
             scene,
             next_tf_ns: 0,
             next_scene_ns: 0,
+            last_qd: Vec::new(),
+            last_tau: Vec::new(),
             buf: Vec::with_capacity(4096),
             path: p.clone(),
             error: error.clone(),
@@ -575,6 +604,7 @@ impl McapLog {
     /// Writes one message on every channel for the period starting at `t`.
     pub fn write_step(&mut self, r: &StepRecord) -> Result<()> {
         let period = Period {
+            t: r.t,
             t_ns: (r.t * 1e9).round() as u64,
             state: messages::state(r.t, r.hls),
             reference: messages::state(r.t, r.reference),

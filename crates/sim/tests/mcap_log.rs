@@ -14,7 +14,7 @@ use common::{scenario_path, temp_path};
 use log_reader::{decode_log, field, flag, list, num, nums, text, Decoded};
 use orbhls_core::hls::Method;
 use orbhls_core::{Force, Motion};
-use orbhls_sim::log::{PASSIVITY_TOPIC, SCENE_TOPIC, TOPICS, WRENCHES_TOPIC};
+use orbhls_sim::log::{PASSIVITY_TOPIC, SAFETY_STATE_TOPIC, SCENE_TOPIC, TOPICS, WRENCHES_TOPIC};
 use orbhls_sim::run::{RunOptions, Runner};
 use orbhls_sim::scenario;
 
@@ -42,6 +42,9 @@ struct Period {
     ref_kinetic: f64,
     observed: Option<f64>,
     damping: Option<f64>,
+    /// The largest `|q̇ᵢ| / q̇ᵢ,max` of the measured velocities and `|τᵢ| / τᵢ,max` of the
+    /// command, against the supervisor's limits.
+    usage: (f64, f64),
 }
 
 fn f6(f: &Force) -> Vec<f64> {
@@ -69,6 +72,22 @@ fn log_of(name: &str, method: Method, steps: usize) -> Logged {
         ..RunOptions::default()
     };
     let mut periods = Vec::new();
+    let safety = &s.config.safety;
+    let limits = s.facility.limits();
+    let velocity: Vec<f64> = limits
+        .iter()
+        .map(|l| l.velocity * safety.velocity_scale)
+        .collect();
+    let effort: Vec<f64> = limits
+        .iter()
+        .map(|l| l.effort * safety.torque_scale)
+        .collect();
+    let usage = |x: &[f64], l: &[f64]| {
+        x.iter()
+            .zip(l)
+            .map(|(x, l)| x.abs() / l)
+            .fold(0.0, f64::max)
+    };
     let summary = Runner::new(&s, &opts)
         .unwrap()
         .run_with(
@@ -99,6 +118,10 @@ fn log_of(name: &str, method: Method, steps: usize) -> Logged {
                     ref_kinetic: r.energy.1.kinetic,
                     observed: r.passivity.map(|p| p.observed),
                     damping: r.passivity.map(|p| p.damping),
+                    usage: (
+                        usage(&r.measurement.qd, &velocity),
+                        usage(&r.facility.tau, &effort),
+                    ),
                 });
             },
         )
@@ -122,6 +145,7 @@ fn schema_of(topic: &str) -> &'static str {
         "/contact/power" => "orbhls.ContactPower",
         "/hls/passivity" => "orbhls.Passivity",
         "/scene" | "/scene/wrenches" => "foxglove.SceneUpdate",
+        "/safety/state" => "orbhls.SafetyState",
         other => panic!("unexpected channel {other}"),
     }
 }
@@ -223,6 +247,28 @@ fn check_message(d: &Decoded, p: &Period) {
                 assert_eq!(sec as u64 * 1_000_000_000 + nsec as u64, d.log_time);
             }
         }
+        "/safety/state" => {
+            // Running, and the usages of the supervisor's limits, in f32 (a relative
+            // rounding of 2⁻²⁴).
+            let number = |path| match field(m, path) {
+                Some(prost_reflect::Value::U32(x)) => f64::from(x),
+                Some(prost_reflect::Value::F32(x)) => f64::from(x),
+                other => panic!("{path}: {other:?}"),
+            };
+            assert_eq!(number("state"), 0.0);
+            let (qd, tau) = (number("qd_usage"), number("tau_usage"));
+            assert!(
+                (qd - p.usage.0).abs() <= 1e-7 * p.usage.0,
+                "{qd} {:?}",
+                p.usage
+            );
+            assert!(
+                (tau - p.usage.1).abs() <= 1e-7 * p.usage.1,
+                "{tau} {:?}",
+                p.usage
+            );
+            assert!(p.usage.0 > 0.0 && p.usage.1 > 0.0);
+        }
         "/scene" | "/scene/wrenches" => {
             let entities = list(m, "entities");
             assert!(!entities.is_empty(), "{}", d.topic);
@@ -250,7 +296,12 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     let topics: Vec<&str> = per_topic.keys().map(|s| s.as_str()).collect();
     // M1 and M3 log their passivity observer as well.
     let mut expected: Vec<&str> = TOPICS.to_vec();
-    expected.extend([PASSIVITY_TOPIC, SCENE_TOPIC, WRENCHES_TOPIC]);
+    expected.extend([
+        PASSIVITY_TOPIC,
+        SCENE_TOPIC,
+        WRENCHES_TOPIC,
+        SAFETY_STATE_TOPIC,
+    ]);
     expected.sort();
     assert_eq!(topics, expected);
     // `/tf` at 100 Hz: the periods at t = 0, 10 ms, 20 ms, ...
@@ -261,7 +312,7 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     let scene_count = steps.div_ceil(scene_every);
     for (topic, times) in &per_topic {
         let (every, count) = match topic.as_str() {
-            "/tf" | "/scene/wrenches" => (tf_every, tf_count),
+            "/tf" | "/scene/wrenches" | "/safety/state" => (tf_every, tf_count),
             "/scene" => (scene_every, scene_count),
             _ => (1, steps),
         };
@@ -277,9 +328,9 @@ fn check_log(logged: &Logged, steps: usize, dt_ns: u64) {
     let stats = summary.stats.expect("statistics");
     assert_eq!(
         stats.message_count,
-        (steps * TOPICS.len() + 2 * tf_count + scene_count) as u64
+        (steps * TOPICS.len() + 3 * tf_count + scene_count) as u64
     );
-    assert_eq!(stats.channel_count as usize, TOPICS.len() + 3);
+    assert_eq!(stats.channel_count as usize, TOPICS.len() + 4);
     assert!(!summary.chunk_indexes.is_empty());
     for c in &summary.chunk_indexes {
         assert_eq!(c.compression, "zstd", "compressed chunks");

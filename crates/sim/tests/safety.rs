@@ -20,7 +20,7 @@ use orbhls_core::hls::{Compensation, Method};
 use orbhls_core::safety::DEFAULT_DAMPING;
 use orbhls_core::spatial::log_so3;
 use orbhls_core::{Data, Force, Motion, Se3};
-use orbhls_sim::log::{FAULT_TOPIC, LOG_TOPIC, TOPICS};
+use orbhls_sim::log::{FAULT_TOPIC, LOG_TOPIC, SAFETY_STATE_TOPIC, TOPICS};
 use orbhls_sim::metrics::{FaultRecord, Summary};
 use orbhls_sim::run::{run, RunOptions, Runner};
 use orbhls_sim::scenario::config::{FaultInjection, FaultKind};
@@ -133,6 +133,18 @@ fn check_faulted_log(bytes: &[u8], k: usize, quantity: &str) -> FaultRecord {
     assert_eq!(per_topic[FAULT_TOPIC], vec![k as u64 * 1_000_000]);
     assert_eq!(per_topic[LOG_TOPIC], vec![k as u64 * 1_000_000]);
     assert_eq!(faults[0].quantity, quantity);
+    // `/safety/state`: running every 10 ms up to the fault, then stopped at it.
+    let states: Vec<(u64, Option<u32>)> = decode_log(bytes)
+        .into_iter()
+        .filter(|d| d.topic == SAFETY_STATE_TOPIC)
+        .map(|d| (d.log_time, field(&d.msg, "state").and_then(|v| v.as_u32())))
+        .collect();
+    let mut want: Vec<(u64, Option<u32>)> = (0..=k as u64)
+        .step_by(10)
+        .map(|i| (i * 1_000_000, Some(0)))
+        .collect();
+    want.push((k as u64 * 1_000_000, Some(2)));
+    assert_eq!(states, want, "/safety/state");
     faults[0].clone()
 }
 

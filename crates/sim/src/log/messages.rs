@@ -188,7 +188,7 @@ pub(crate) fn obsw(t: f64, o: &ObswOutput) -> Orbhls<ObswCommand> {
 #[derive(Encode)]
 pub struct FacilityCommand {
     t: f64,
-    tau: Vec<f64>,
+    pub(crate) tau: Vec<f64>,
     vehicle_wrench: [f64; 6],
     vehicle_pose: Pose,
     vehicle_twist: [f64; 6],
@@ -223,7 +223,7 @@ fn vehicle(v: &VehicleMeasurement) -> Vehicle {
 pub struct Measurement {
     t: f64,
     q: Vec<f64>,
-    qd: Vec<f64>,
+    pub(crate) qd: Vec<f64>,
     pub(crate) f_e: [f64; 6],
     vehicle: Option<Vehicle>,
 }
@@ -376,7 +376,7 @@ pub(crate) fn passivity(t: f64, p: &PassivityState) -> Orbhls<Passivity> {
 pub struct LinkPeriod {
     t: f64,
     seq: u32,
-    missed: bool,
+    pub(crate) missed: bool,
     interval_us: f64,
     answer_us: f64,
 }

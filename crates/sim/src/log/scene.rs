@@ -25,6 +25,7 @@ mod primitives;
 mod robot;
 mod wrenches;
 
+use super::safety_state::SafetyGauge;
 use std::path::Path;
 
 use foxglove::messages::{SceneEntity, SceneUpdate, Timestamp};
@@ -81,6 +82,7 @@ const FLANGE: (f64, f64) = (0.25, 0.05);
 pub struct Scene {
     update: SceneUpdate,
     wrenches: Wrenches,
+    gauge: SafetyGauge,
 }
 
 fn links_of(file: &str, key: &str, path: &Path) -> Result<Vec<Link>> {
@@ -135,7 +137,13 @@ impl Scene {
                 c.contact.tool_point,
                 (sensors.ft_force_threshold, sensors.ft_torque_threshold),
             ),
+            gauge: SafetyGauge::of(s),
         })
+    }
+
+    /// The supervisor's limits, for `/safety/state`.
+    pub(crate) fn gauge(&self) -> &SafetyGauge {
+        &self.gauge
     }
 
     /// The geometry stamped `ts`.

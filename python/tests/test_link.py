@@ -289,12 +289,24 @@ def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
     assert injected["reordered"] > 0 and p["out_of_order"] > 0, (injected, p)
     assert arm["missed_cycles"] > 0
     # The log holds every period run (up to a stop).
-    logged = read_log(log, topics=["/measurement", "/facility_command", "/link/arm"])
+    logged = read_log(
+        log, topics=["/measurement", "/facility_command", "/link/arm", "/safety/state"]
+    )
     counts = {topic: len(fields["log_time"]) for topic, fields in logged.items()}
     assert counts["/measurement"] == hls["steps"] and counts["/facility_command"] == hls["steps"]
     # Every period's link timing too, its missed periods those of the summary.
     missed = int(np.sum(logged["/link/arm"]["missed"]))
     assert counts["/link/arm"] == hls["steps"] and missed == arm["missed_cycles"]
+    # /safety/state every 10 ms (ten periods) holds where a period since the last one was
+    # missed (and a stop adds its last message).
+    held = np.asarray(logged["/link/arm"]["missed"], dtype=bool)
+    windows = [held[max(0, i - 9) : i + 1].any() for i in range(0, len(held), 10)]
+    states = np.asarray(logged["/safety/state"]["state"])
+    if hls.get("faults"):
+        assert states[-1] == 2
+        states = states[:-1]
+    np.testing.assert_array_equal(states, np.where(windows, 1, 0))
+    assert states.max() == 1
 
 
 KP = np.array([20.0, 20.0, 8.0, 8.0, 2.0, 1.0, 0.02])

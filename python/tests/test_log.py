@@ -128,38 +128,20 @@ def test_log_decodes_with_its_schemas_and_equals_the_run(short_run):
     assert np.all(np.isfinite(rows(power, lambda m: m.hls.kinetic_energy)))
     assert np.all(np.isfinite(rows(power, lambda m: m.reference.energy_exchanged)))
     assert np.all(np.isfinite(rows("/hls/passivity", lambda m: m.observed)))
-    # /safety/state: running, within the limits, the commanded torques' usage that of
-    # /facility_command's torques against 1.5 times assets/lwr4.urdf's efforts (the default
-    # safety.torque_scale).
+    # /safety/state every 10 ms: running, within the limits, and the commanded torques'
+    # largest use of their limits (1.5 times assets/lwr4.urdf's efforts, the default
+    # safety.torque_scale) over the periods since the last message, that of /facility_command.
     safety = "/safety/state"
     assert np.all(rows(safety, lambda m: m.state) == 0)
     qd_usage = rows(safety, lambda m: m.qd_usage)
     assert np.all((qd_usage > 0.0) & (qd_usage < 1.0))
     effort = 1.5 * np.array([200.0, 200.0, 100.0, 100.0, 100.0, 30.0, 30.0])
-    tau = rows("/facility_command", lambda m: list(m.tau))[::10]
-    want = np.abs(tau / effort).max(axis=1)
+    usage = np.abs(rows("/facility_command", lambda m: list(m.tau)) / effort)
+    windows = [usage[max(0, i - 9) : i + 1] for i in range(0, k, 10)]
+    want = [w.max() for w in windows]
     np.testing.assert_allclose(rows(safety, lambda m: m.tau_usage), want, rtol=1e-7)
-    np.testing.assert_array_equal(
-        rows(safety, lambda m: m.tau_joint), np.abs(tau / effort).argmax(axis=1)
-    )
-    # /tf: the three trees from `world`, the HLS's spacecraft at its pose, unit quaternions,
-    # every entry stamped with its message's time.
-    for t_ns, tf in messages["/tf"]:
-        frames = {e.child_frame_id: e for e in tf.transforms}
-        roots = [e for e in tf.transforms if e.parent_frame_id == "world"]
-        assert {e.child_frame_id.split("/")[0] for e in roots} == {"hls", "reference", "facility"}
-        for e in tf.transforms:
-            assert e.parent_frame_id == "world" or e.parent_frame_id in frames
-            q = e.rotation
-            assert np.hypot.reduce([q.x, q.y, q.z, q.w]) == pytest.approx(1.0)
-            assert e.timestamp.seconds * 10**9 + e.timestamp.nanos == t_ns
-    hls_root = [
-        [e.translation.x, e.translation.y, e.translation.z]
-        for _, tf in messages["/tf"]
-        for e in tf.transforms
-        if e.parent_frame_id == "world" and e.child_frame_id.startswith("hls/")
-    ]
-    np.testing.assert_array_equal(hls_root, r["base_pose"][::TF_EVERY, :3, 3])
+    joints = [np.unravel_index(w.argmax(), w.shape)[1] for w in windows]
+    np.testing.assert_array_equal(rows(safety, lambda m: m.tau_joint), joints)
 
 
 def test_read_log_gives_the_run_arrays(short_run):

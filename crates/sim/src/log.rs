@@ -58,8 +58,9 @@
 //! `orbhls.SafetyState`: `t`; `state`, 0 running, 1 holding (the arm link's reading missed,
 //! the safe command sent), 2 stopped at a fault; `qd_usage` and `qd_joint`, the largest
 //! `|q̇ᵢ| / q̇ᵢ,max` of the measured joint velocities and its joint; `tau_usage` and
-//! `tau_joint`, the same for the commanded torques against the supervisor's limits), with
-//! every `/tf`, and once more at a fault (see [`safety_state`]).
+//! `tau_joint`, the same for the commanded torques against the supervisor's limits; each over
+//! the periods since the last message), with every `/tf`, and once more at a fault (see
+//! [`safety_state`]).
 //!
 //! A run over the arm link (`orbhls hls connect`) adds [`LINK_TOPIC`] (`/link/arm`, schema
 //! `orbhls.LinkPeriod`: the cycle `seq`, whether it was `missed`, the reading's arrival
@@ -107,8 +108,8 @@ use messages::{
     Contact, ContactPower, FacilityCommand, LinkPeriod, Measurement, ObswCommand, Orbhls,
     OrbitalState, Passivity, PlantState, SafetyFault,
 };
+use safety_state::SafetyState;
 pub use safety_state::SAFETY_STATE_TOPIC;
-use safety_state::{SafetyState, HOLDING, RUNNING, STOPPED};
 pub use scene::{Scene, SCENE_TOPIC, WRENCHES_TOPIC};
 use tf::Frames;
 pub use tf::TransformTree;
@@ -363,10 +364,6 @@ struct LogThread {
     next_tf_ns: u64,
     /// The simulated time from which the scene's geometry is due again (ns).
     next_scene_ns: u64,
-    /// The last period's measured joint velocities and commanded torques, for the state
-    /// at a fault.
-    last_qd: Vec<f64>,
-    last_tau: Vec<f64>,
     buf: Vec<u8>,
     path: String,
     error: Latch,
@@ -403,14 +400,14 @@ impl LogThread {
         if tf {
             let msg = self.scene.wrenches(ts, &p.contact.0, &p.measurement.0);
             self.channels.wrenches.log(msg, t, &mut self.buf)?;
-            let missed = p.link.as_ref().is_some_and(|l| l.0.missed);
-            let state = if missed { HOLDING } else { RUNNING };
-            let (qd, tau) = (&p.measurement.0.qd, &p.facility.0.tau);
-            let msg = self.scene.gauge().state(p.t, state, qd, tau);
+        }
+        let missed = p.link.as_ref().is_some_and(|l| l.0.missed);
+        let gauge = self.scene.gauge();
+        gauge.observe(&p.measurement.0.qd, &p.facility.0.tau, missed);
+        if tf {
+            let msg = gauge.message(p.t, false);
             self.channels.safety.log(&msg, t, &mut self.buf)?;
         }
-        self.last_qd.clone_from(&p.measurement.0.qd);
-        self.last_tau.clone_from(&p.facility.0.tau);
         Ok(())
     }
 
@@ -423,9 +420,8 @@ impl LogThread {
                     }
                 }
                 Packet::Fault(fault, line, t, done) => {
+                    let stopped = self.scene.gauge().message(t as f64 * 1e-9, true);
                     let c = &self.channels;
-                    let (qd, tau) = (&self.last_qd, &self.last_tau);
-                    let stopped = self.scene.gauge().state(t as f64 * 1e-9, STOPPED, qd, tau);
                     let logged = c
                         .fault
                         .log(&fault, t, &mut self.buf)
@@ -554,8 +550,6 @@ impl McapLog {
             scene,
             next_tf_ns: 0,
             next_scene_ns: 0,
-            last_qd: Vec::new(),
-            last_tau: Vec::new(),
             buf: Vec::with_capacity(4096),
             path: p.clone(),
             error: error.clone(),

@@ -43,7 +43,8 @@ struct Period {
     observed: Option<f64>,
     damping: Option<f64>,
     /// The largest `|q̇ᵢ| / q̇ᵢ,max` of the measured velocities and `|τᵢ| / τᵢ,max` of the
-    /// command, against the supervisor's limits.
+    /// command, against the supervisor's limits: of this period, then (see `log_of`) of
+    /// the periods since the last `/safety/state` up to this one.
     usage: (f64, f64),
 }
 
@@ -127,6 +128,17 @@ fn log_of(name: &str, method: Method, steps: usize) -> Logged {
         )
         .unwrap();
     assert_eq!(summary.steps, steps);
+    // `/safety/state` at the periods of `/tf` (every 10 ms) gives the largest usage of the
+    // periods after the last one up to its own.
+    let every = (0.01 / s.config.dt).round() as usize;
+    for k in (0..periods.len()).step_by(every).rev() {
+        let (qd, tau) = periods[k.saturating_sub(every - 1)..=k]
+            .iter()
+            .fold((0.0f64, 0.0f64), |m, p| {
+                (m.0.max(p.usage.0), m.1.max(p.usage.1))
+            });
+        periods[k].usage = (qd, tau);
+    }
     let bytes = std::fs::read(&out).unwrap();
     std::fs::remove_file(&out).unwrap();
     Logged { bytes, periods }

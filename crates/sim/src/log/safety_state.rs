@@ -1,11 +1,11 @@
-//! `/safety/state` (`orbhls.SafetyState`), with every `/tf`: what the safety supervisor sees,
-//! for a plot beside the 3D scene. Whether the run goes on, holds (the arm link's reading of
-//! the period was missed, so the facility got the safe command) or has stopped at a fault
-//! (then one last message at the fault's time), and how much of its limit the measured joint
-//! velocity and the commanded joint torque use: the largest `|q̇ᵢ| / q̇ᵢ,max` and
-//! `|τᵢ| / τᵢ,max` over the joints, with the supervisor's limits (the URDF's velocities and
-//! efforts scaled by `safety.velocity_scale` and `safety.torque_scale`). A usage above 1 is a
-//! fault.
+//! `/safety/state` (`orbhls.SafetyState`), with every `/tf`: what the safety supervisor saw
+//! since the last message (the periods after it up to this one), for a plot beside the 3D
+//! scene. Whether the run went on, held (an arm link's reading was missed, so the facility got
+//! the safe command) or has stopped at a fault (then one last message at the fault's time),
+//! and how much of its limit the measured joint velocity and the commanded joint torque used
+//! at most: the largest `|q̇ᵢ| / q̇ᵢ,max` and `|τᵢ| / τᵢ,max` over the joints and those
+//! periods, with the supervisor's limits (the URDF's velocities and efforts scaled by
+//! `safety.velocity_scale` and `safety.torque_scale`). A usage above 1 is a fault.
 
 use foxglove::Encode;
 
@@ -38,11 +38,16 @@ pub struct SafetyState {
     tau_joint: u32,
 }
 
-/// The supervisor's joint limits, to measure the state against.
+/// The supervisor's joint limits, and what the periods since the last message used of them.
 #[derive(Clone, Debug)]
 pub struct SafetyGauge {
     velocity: Vec<f64>,
     effort: Vec<f64>,
+    /// Periods since the last message.
+    periods: u32,
+    held: bool,
+    qd: (u32, f64),
+    tau: (u32, f64),
 }
 
 impl SafetyGauge {
@@ -59,21 +64,51 @@ impl SafetyGauge {
                 .iter()
                 .map(|l| l.effort * safety.torque_scale)
                 .collect(),
+            periods: 0,
+            held: false,
+            qd: (0, 0.0),
+            tau: (0, 0.0),
         }
     }
 
-    /// The state at `t` from the measured `qd` and the commanded `tau`.
-    pub(crate) fn state(&self, t: f64, state: u32, qd: &[f64], tau: &[f64]) -> Orbhls<SafetyState> {
-        let (qd_joint, qd_usage) = largest(qd, &self.velocity);
-        let (tau_joint, tau_usage) = largest(tau, &self.effort);
+    /// Takes in a period: its measured `qd`, its commanded `tau`, whether its reading was
+    /// `missed`.
+    pub(crate) fn observe(&mut self, qd: &[f64], tau: &[f64], missed: bool) {
+        if self.periods == 0 {
+            (self.held, self.qd, self.tau) = (false, (0, 0.0), (0, 0.0));
+        }
+        self.periods += 1;
+        self.held |= missed;
+        self.qd = larger(self.qd, largest(qd, &self.velocity));
+        self.tau = larger(self.tau, largest(tau, &self.effort));
+    }
+
+    /// The message at `t` of the periods taken in since the last one (running or holding),
+    /// or with `stopped` the run's last: stopped, with the usages of the last periods.
+    pub(crate) fn message(&mut self, t: f64, stopped: bool) -> Orbhls<SafetyState> {
+        let state = match (stopped, self.held) {
+            (true, _) => STOPPED,
+            (false, true) => HOLDING,
+            (false, false) => RUNNING,
+        };
+        self.periods = 0;
         Orbhls(SafetyState {
             t,
             state,
-            qd_usage: qd_usage as f32,
-            qd_joint,
-            tau_usage: tau_usage as f32,
-            tau_joint,
+            qd_usage: self.qd.1 as f32,
+            qd_joint: self.qd.0,
+            tau_usage: self.tau.1 as f32,
+            tau_joint: self.tau.0,
         })
+    }
+}
+
+/// The larger of two usages (NaN wins).
+fn larger(a: (u32, f64), b: (u32, f64)) -> (u32, f64) {
+    if a.1.is_nan() || !(b.1.is_nan() || b.1 > a.1) {
+        a
+    } else {
+        b
     }
 }
 
@@ -103,5 +138,9 @@ mod tests {
         assert_eq!(largest(&[0.0, 0.0, 0.0], &limit), (0, 0.0));
         let (i, u) = largest(&[1.0, f64::NAN, 3.0], &limit);
         assert!(i == 1 && u.is_nan());
+        assert_eq!(larger((0, 0.5), (3, 0.7)), (3, 0.7));
+        assert_eq!(larger((0, 0.5), (3, 0.2)), (0, 0.5));
+        assert!(larger((0, 0.5), (3, f64::NAN)).1.is_nan());
+        assert!(larger((0, f64::NAN), (3, 0.9)).1.is_nan());
     }
 }

@@ -141,9 +141,9 @@ impl Scene {
         })
     }
 
-    /// The supervisor's limits, for `/safety/state`.
-    pub(crate) fn gauge(&self) -> &SafetyGauge {
-        &self.gauge
+    /// The supervisor's limits and what the periods used of them, for `/safety/state`.
+    pub(crate) fn gauge(&mut self) -> &mut SafetyGauge {
+        &mut self.gauge
     }
 
     /// The geometry stamped `ts`.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of orbhls on a fresh machine: Rust tests, lints, docs, the examples, the
-# shipped scenarios, the fuzz targets, the counted instructions, and the Python package built
-# into a fresh virtual environment.
+# shipped scenarios, the fuzz targets, the counted instructions, the release wheel and sdist
+# (scripts/build-wheels.sh) with the wheel installed into a fresh virtual environment for the
+# Python tests, the crates' publish dry run, and the documentation site with a browser check.
 # Usage: scripts/test-all.sh   (from anywhere; needs cargo and python3 >= 3.11)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +23,10 @@ cargo test
 
 step "Rust example: the M1 step in a user's 1 kHz loop"
 cargo run --quiet --example m1_loop
+
+step "crates: cargo publish --workspace --dry-run (packages orbhls-core, orbhls-sim, orbhls and builds each)"
+# --allow-dirty: a local run with uncommitted changes checks them too (CI's clone is clean).
+cargo publish --workspace --dry-run --allow-dirty --quiet
 
 if [ -d assets/scenarios ]; then
   step "every shipped scenario on the simulated facility (release build)"
@@ -44,14 +49,18 @@ if ! command -v valgrind > /dev/null; then
 fi
 benches/instructions.sh
 
-step "Python package in a fresh virtual environment"
+step "Python wheel and sdist (scripts/build-wheels.sh: manylinux_2_28, auditwheel, glibc, sdist build)"
+scripts/build-wheels.sh
+
+step "Python package: the built wheel in a fresh virtual environment, its pytest suite"
 venv="$(mktemp -d)/venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet .
+"$venv/bin/python" -m pip install --quiet dist/orbhls-*-manylinux_*.whl
 "$venv/bin/python" -m pip install --quiet pytest pin mcap mcap-protobuf-support protobuf matplotlib "ruff~=0.17.0" pyarrow tomli-w "dask[distributed]" \
   "example-robot-data==6.0.0"
-"$venv/bin/python" -m pytest -q python/tests
+# The tests import the installed wheel, not python/orbhls (python/tests/test_installed.py).
+ORBHLS_EXPECT_INSTALLED=1 "$venv/bin/python" -m pytest -q python/tests
 step "Python example: an HLS loop with the user's OBSW"
 MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"
 
@@ -72,6 +81,20 @@ echo "campaign report: docs/campaigns/report.md is up to date"
 step "Python lint: ruff check and ruff format --check (python/, scripts/, benches/campaign.py)"
 "$venv/bin/ruff" check python scripts benches/campaign.py
 "$venv/bin/ruff" format --check python scripts benches/campaign.py
+
+step "documentation site: scripts/build-docs.sh (mkdocs build --strict, Python and Rust API, scenario keys)"
+scripts/build-docs.sh
+
+step "documentation site: every code example of its pages (scripts/check_doc_examples.py)"
+"$venv/bin/python" scripts/check_doc_examples.py target/site-src
+
+step "documentation site in headless chromium (scripts/check_site.py: pages, search, API)"
+if ! command -v chromium > /dev/null; then
+  echo "installing chromium"
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq chromium > /dev/null
+  else sudo apt-get update -qq && sudo apt-get install -y -qq chromium > /dev/null; fi
+fi
+target/docs-venv/bin/python scripts/check_site.py site
 
 step "validation report: a fresh full run against docs/validation.md"
 fresh="$(mktemp -d)"

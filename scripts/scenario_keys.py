@@ -14,6 +14,7 @@ what the scenario loader accepts.
 from __future__ import annotations
 
 import argparse
+import html
 import re
 import sys
 import tomllib
@@ -237,6 +238,12 @@ def md(text: str) -> str:
     text = re.sub(r"\[`([^`]+)`\]\([^)]*\)", r"`\1`", text)
     text = re.sub(r"\[([^\]]+)\]\((?:crate|orbhls_core|super)::[^)]*\)", r"\1", text)
     text = re.sub(r"\[`([^`]+)`\]", r"`\1`", text)
+    # A pipe ends a table cell; in a code span it is written as HTML, where an entity works.
+    text = re.sub(
+        r"`([^`]*\|[^`]*)`",
+        lambda m: "<code>" + html.escape(m[1]).replace("|", "&#124;") + "</code>",
+        text,
+    )
     return text.replace("|", "\\|")
 
 

@@ -76,6 +76,22 @@ first_bare_fence(
     ],
 )
 EOF
+# The table of the shipped scenarios, from their files.
+"$venv/bin/python" - "$src/guides/scenarios.md" <<'EOF'
+import sys
+import tomllib
+from pathlib import Path
+
+page = Path(sys.argv[1])
+rows = ["| file | facility | description |", "|---|---|---|"]
+for f in sorted(Path("assets/scenarios").glob("*.toml")):
+    s = tomllib.loads(f.read_text())
+    rows.append(f"| `{f.name}` | `{s['facility']['kind']}` | {s.get('description', '')} |")
+text = page.read_text()
+if "<!-- shipped-scenarios -->" not in text:
+    sys.exit(f"{page}: no <!-- shipped-scenarios --> to replace")
+page.write_text(text.replace("<!-- shipped-scenarios -->", "\n".join(rows)))
+EOF
 # The scenario keys from the schema's source, checked against the installed orbhls.
 (cd "$(mktemp -d)" && "$venv/bin/python" "$repo/scripts/scenario_keys.py" \
   "$src/guides/scenario-keys.md" --check)

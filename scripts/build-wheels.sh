@@ -85,6 +85,8 @@ from pathlib import Path
 
 name, audit = Path(sys.argv[1]).name, " ".join(sys.argv[2].split())
 tagged = re.search(r"manylinux_(\d+)_(\d+)_x86_64", name)
+if not tagged:
+    sys.exit(f"{name}: no manylinux tag")
 found = re.search(r'is consistent with the following platform tag: "manylinux_(\d+)_(\d+)_x86_64"', audit)
 if not found:
     sys.exit(f"auditwheel: {name} is not consistent with any manylinux tag")

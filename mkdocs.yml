@@ -12,6 +12,9 @@ strict: true
 not_in_nav: |
   rust/**
 
+extra_css:
+  - stylesheets/extra.css
+
 theme:
   name: material
   # System fonts: the site loads nothing from other hosts (it is read offline, in labs).
@@ -39,7 +42,8 @@ plugins:
   - mkdocstrings:
       handlers:
         python:
-          paths: [python]
+          # python/orbhls as scripts/build-docs.sh copies it (Sphinx roles as code).
+          paths: [target/site-python]
           options:
             docstring_style: google
             # The classes document their constructor (`__new__` of the extension's types) in
@@ -48,10 +52,14 @@ plugins:
               warn_unknown_params: false
               warn_missing_types: false
             show_source: false
+            # A list, not a table: the classes document the arguments of `__new__`, whose
+            # defaults a table would not show.
+            docstring_section_style: list
             show_root_heading: true
             show_signature_annotations: true
             separate_signature: true
             members_order: source
+            merge_init_into_class: true
             filters: ["!^_[^_]"]
 
 validation:

@@ -76,6 +76,30 @@ first_bare_fence(
     ],
 )
 EOF
+# The Python package as the API reference reads it: a copy whose Sphinx roles
+# (:class:`Model`, :meth:`Hls.step`) are written as code, which mkdocstrings shows as such.
+rm -rf "$repo/target/site-python"
+mkdir -p "$repo/target/site-python"
+cp -r python/orbhls "$repo/target/site-python/orbhls"
+find "$repo/target/site-python" -name '__pycache__' -prune -exec rm -rf {} +
+"$venv/bin/python" - "$repo/target/site-python" <<'EOF'
+import re
+import sys
+from pathlib import Path
+
+role = re.compile(r":(?:class|meth|func|attr|mod|exc|data|obj):`~?([^`]+)`")
+# The extension's classes are built by `__new__`; written as `__init__`, the reference shows
+# the constructor's signature, with its defaults, on the class.
+new = re.compile(r"def __new__\(\n(\s+)cls,((?:\n.*?)*?)\n(\s+)\) -> \w+: \.\.\.")
+for f in Path(sys.argv[1]).rglob("*.py*"):
+    text = role.sub(r"``\1``", f.read_text())
+    text = new.sub(r"def __init__(\n\1self,\2\n\3) -> None: ...", text)
+    text = re.sub(r"def __new__\(\n(\s+)cls, (.*)\n(\s+)\) -> \w+: \.\.\.",
+                  r"def __init__(\n\1self, \2\n\3) -> None: ...", text)
+    if "def __new__" in text:
+        sys.exit(f"{f}: a __new__ left that the reference would not show")
+    f.write_text(text)
+EOF
 # The table of the shipped scenarios, from their files.
 "$venv/bin/python" - "$src/guides/scenarios.md" <<'EOF'
 import sys

@@ -7,7 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n==> %s\n' "$*"; }
+# Each step prints the time it starts, so that a CI log shows what every step costs.
+step() { printf '\n==> %s  [%s]\n' "$*" "$(date -u +%T)"; }
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -64,6 +65,20 @@ ORBHLS_EXPECT_INSTALLED=1 "$venv/bin/python" -m pytest -q python/tests
 step "Python example: an HLS loop with the user's OBSW"
 MPLBACKEND=Agg "$venv/bin/python" examples/m1_loop.py "$(mktemp -d)/m1_momentum.png"
 
+step "documentation site: scripts/build-docs.sh (mkdocs build --strict, Python and Rust API, scenario keys)"
+scripts/build-docs.sh
+
+step "documentation site: every code example of its pages (scripts/check_doc_examples.py)"
+"$venv/bin/python" scripts/check_doc_examples.py target/site-src
+
+step "documentation site in headless chromium (scripts/check_site.py: pages, search, API)"
+if ! command -v chromium > /dev/null; then
+  echo "installing chromium"
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq chromium > /dev/null
+  else sudo apt-get update -qq && sudo apt-get install -y -qq chromium > /dev/null; fi
+fi
+target/docs-venv/bin/python scripts/check_site.py site
+
 step "campaign: the shipped campaign through orbhls campaign run, replay and report"
 cdir="$(mktemp -d)"
 export ORBHLS_PYTHON="$venv/bin/python"
@@ -81,20 +96,6 @@ echo "campaign report: docs/campaigns/report.md is up to date"
 step "Python lint: ruff check and ruff format --check (python/, scripts/, benches/campaign.py)"
 "$venv/bin/ruff" check python scripts benches/campaign.py
 "$venv/bin/ruff" format --check python scripts benches/campaign.py
-
-step "documentation site: scripts/build-docs.sh (mkdocs build --strict, Python and Rust API, scenario keys)"
-scripts/build-docs.sh
-
-step "documentation site: every code example of its pages (scripts/check_doc_examples.py)"
-"$venv/bin/python" scripts/check_doc_examples.py target/site-src
-
-step "documentation site in headless chromium (scripts/check_site.py: pages, search, API)"
-if ! command -v chromium > /dev/null; then
-  echo "installing chromium"
-  if [ "$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq chromium > /dev/null
-  else sudo apt-get update -qq && sudo apt-get install -y -qq chromium > /dev/null; fi
-fi
-target/docs-venv/bin/python scripts/check_site.py site
 
 step "validation report: a fresh full run against docs/validation.md"
 fresh="$(mktemp -d)"

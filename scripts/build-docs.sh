@@ -46,6 +46,7 @@ for doc in method.md architecture.md loop-analysis.md urdf.md protocol.md valida
   cp "docs/$doc" "$src/$doc"
 done
 cp -r docs/validation "$src/validation"
+cp docs/scene.png "$src/scene.png"
 mkdir -p "$src/campaigns"
 cp docs/campaigns/report.md "$src/campaigns/report.md"
 cp -r docs/campaigns/report "$src/campaigns/report"

@@ -29,19 +29,20 @@ LOG_TOPICS = {
     "/safety/state": "orbhls.SafetyState",
 }
 LOG_PASSIVITY = {"/hls/passivity": "orbhls.Passivity"}
+# The channels not written every period at 1 kHz: every how many periods.
+LOG_EVERY = {"/tf": 10, "/scene/wrenches": 10, "/safety/state": 10, "/scene": 1000}
 
 
 def log_counts(topics, k):
     """The messages per channel of a log of `k` periods at 1 kHz: `/tf`,
     `/scene/wrenches` and `/safety/state` every 10 ms (every tenth period), `/scene` every second, every other
     channel every period."""
-    every = {"/tf": 10, "/scene/wrenches": 10, "/safety/state": 10, "/scene": 1000}
-    return {topic: len(range(0, k, every.get(topic, 1))) for topic in topics}
+    return {topic: len(range(0, k, LOG_EVERY.get(topic, 1))) for topic in topics}
 
 
 def log_stamps(topic, stamps):
     """The time stamps of `topic`'s messages among those of every period, `stamps`."""
-    return stamps[:: {"/tf": 10, "/scene/wrenches": 10, "/safety/state": 10, "/scene": 1000}.get(topic, 1)]
+    return stamps[:: LOG_EVERY.get(topic, 1)]
 
 
 @pytest.fixture(scope="session")

@@ -275,6 +275,10 @@ def test_network_faults_are_counted_and_answered_with_a_complete_log(tmp_path):
         "300",
         "--fault-seed",
         "7",
+        # A stall of the machine costs cycles here (the answer is not waited for): the
+        # facility does not end the session for up to 2 s of them in a row.
+        "--watchdog",
+        "2000",
     )
     # The default waits here: the injected faults cost cycles. The log also served live
     # (no viewer connects): the file is the same either way.

@@ -1,5 +1,6 @@
 """Shared fixtures: the LWR-4 models shipped in assets/ and small SE(3) helpers."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -122,3 +123,22 @@ def symmetrized(upper):
     """The symmetric matrix whose upper triangle is ``upper``'s (Pinocchio's CRBA fills only
     the upper one)."""
     return np.triu(upper) + np.triu(upper, 1).T
+
+
+def scenario_copy(directory, source, duration, subs=(), extra=""):
+    """A copy of `source` in `directory`, its model paths absolute, `duration` s long, with
+    the regex substitutions `subs` and `extra` appended."""
+    text = source.read_text()
+
+    def absolute(m):
+        return f'{m.group(1)} = "{(source.parent / m.group(2)).resolve().as_posix()}"'
+
+    text = re.sub(r'^(urdf|arm_urdf) = "([^"]*)"', absolute, text, flags=re.M)
+    text, k = re.subn(r"^duration = [0-9.]+$", f"duration = {duration}", text, count=1, flags=re.M)
+    assert k == 1
+    for pattern, repl in subs:
+        text, k = re.subn(pattern, repl, text, count=1, flags=re.M)
+        assert k == 1, pattern
+    path = Path(directory) / source.name
+    path.write_text(text + extra)
+    return orbhls.Scenario.from_toml(path)

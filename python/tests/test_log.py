@@ -3,13 +3,12 @@ every message decoded with the protobuf schema its channel names, the values equ
 run's own time series; ``orbhls.log.read_log`` gives the same arrays; Scenario 1's log
 within 1 MB per simulated second."""
 
-import re
 from pathlib import Path
 
 import numpy as np
 import orbhls
 import pytest
-from conftest import LOG_PASSIVITY, LOG_TOPICS, log_counts, log_stamps
+from conftest import LOG_PASSIVITY, LOG_TOPICS, log_counts, log_stamps, scenario_copy
 from orbhls.log import read_log
 
 mcap_reader = pytest.importorskip(
@@ -29,26 +28,11 @@ TF_EVERY = 10
 SCHEMAS = {**LOG_TOPICS, **LOG_PASSIVITY}
 
 
-def scenario(directory, source, duration):
-    """A copy of `source` in `directory`, its model paths absolute, `duration` s long."""
-    text = source.read_text()
-
-    def absolute(m):
-        return f'{m.group(1)} = "{(source.parent / m.group(2)).resolve().as_posix()}"'
-
-    text = re.sub(r'^(urdf|arm_urdf) = "([^"]*)"', absolute, text, flags=re.M)
-    text, k = re.subn(r"^duration = [0-9.]+$", f"duration = {duration}", text, count=1, flags=re.M)
-    assert k == 1
-    path = Path(directory) / source.name
-    path.write_text(text)
-    return orbhls.Scenario.from_toml(path)
-
-
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     """Scenario 1 (LWR-4), 0.3 s with M1, and its log."""
     d = tmp_path_factory.mktemp("log")
-    s = scenario(d, SCENARIO1, 0.3)
+    s = scenario_copy(d, SCENARIO1, 0.3)
     log = d / "run.mcap"
     return s, s.run("m1", log=log), log
 
@@ -185,7 +169,7 @@ def test_read_log_gives_the_run_arrays(short_run):
 
 
 def test_read_log_of_a_vehicle_run_has_the_vehicle(tmp_path):
-    s = scenario(tmp_path, SCENARIOS / "scenario1_vehicle.toml", 0.05)
+    s = scenario_copy(tmp_path, SCENARIOS / "scenario1_vehicle.toml", 0.05)
     log = tmp_path / "vehicle.mcap"
     r = s.run("m3", log=log)
     got = read_log(log)

@@ -13,9 +13,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
-import orbhls
 import pytest
-from conftest import ASSETS
+from conftest import ASSETS, scenario_copy
 from orbhls.log import read_log
 
 pytest.importorskip("mcap.reader", reason="reading the MCAP log needs the mcap package")
@@ -34,25 +33,6 @@ THRESHOLDS = (0.6, 0.03)
 SCENE = ("/scene", "/scene/wrenches")
 
 
-def scenario(directory, source, duration, subs=(), extra=""):
-    """A copy of `source` in `directory`, its model paths absolute, `duration` s long, with
-    the regex substitutions `subs` and `extra` appended."""
-    text = source.read_text()
-
-    def absolute(m):
-        return f'{m.group(1)} = "{(source.parent / m.group(2)).resolve().as_posix()}"'
-
-    text = re.sub(r'^(urdf|arm_urdf) = "([^"]*)"', absolute, text, flags=re.M)
-    text, k = re.subn(r"^duration = [0-9.]+$", f"duration = {duration}", text, count=1, flags=re.M)
-    assert k == 1
-    for pattern, repl in subs:
-        text, k = re.subn(pattern, repl, text, count=1, flags=re.M)
-        assert k == 1, pattern
-    path = Path(directory) / source.name
-    path.write_text(text + extra)
-    return orbhls.Scenario.from_toml(path)
-
-
 # Scenario 1's first push moved to 0.1 s for 0.15 s, inside a 0.3 s run.
 PUSH = (r"^start = 8\.0\nduration = 0\.5$", "start = 0.1\nduration = 0.15")
 
@@ -61,7 +41,7 @@ PUSH = (r"^start = 8\.0\nduration = 0\.5$", "start = 0.1\nduration = 0.15")
 def pushed(tmp_path_factory):
     """Scenario 1 (LWR-4), 0.3 s with a push, M1: its log read back."""
     d = tmp_path_factory.mktemp("scene")
-    s = scenario(d, SCENARIOS / "scenario1_lwr4.toml", 0.3, [PUSH])
+    s = scenario_copy(d, SCENARIOS / "scenario1_lwr4.toml", 0.3, [PUSH])
     log = d / "run.mcap"
     s.run("m1", log=log, series=False)
     return log, read_log(log)
@@ -72,7 +52,7 @@ def visuals(tmp_path_factory):
     """Scenario 1 with the facility arm of the visuals fixture, 0.05 s."""
     d = tmp_path_factory.mktemp("visuals")
     arm = (r'^arm_urdf = ".*"$', f'arm_urdf = "{VISUALS.as_posix()}"')
-    s = scenario(d, SCENARIOS / "scenario1_lwr4.toml", 0.05, [arm])
+    s = scenario_copy(d, SCENARIOS / "scenario1_lwr4.toml", 0.05, [arm])
     log = d / "run.mcap"
     s.run("m1", log=log, series=False)
     return read_log(log, topics=["/tf", "/scene"])
@@ -82,7 +62,7 @@ def visuals(tmp_path_factory):
 def vehicle(tmp_path_factory):
     """Scenario 1 on the admittance vehicle (a client plane), 0.05 s."""
     d = tmp_path_factory.mktemp("vehicle")
-    s = scenario(d, SCENARIOS / "scenario1_vehicle.toml", 0.05)
+    s = scenario_copy(d, SCENARIOS / "scenario1_vehicle.toml", 0.05)
     log = d / "run.mcap"
     s.run("m3", log=log, series=False)
     return read_log(log, topics=["/tf", "/scene", "/scene/wrenches"])
@@ -346,7 +326,7 @@ def test_the_layout_references_topics_and_fields_of_a_run(tmp_path):
     assert any(p.startswith("/safety/state.") for p in paths)
     # A run that faults has every channel (the faults' ones from the fault on).
     fault = '\n[[fault]]\nkind = "nan_measurement"\nt = 0.03\njoint = 4\n'
-    s = scenario(tmp_path, SCENARIOS / "scenario1_lwr4.toml", 0.05, extra=fault)
+    s = scenario_copy(tmp_path, SCENARIOS / "scenario1_lwr4.toml", 0.05, extra=fault)
     log = tmp_path / "run.mcap"
     r = s.run("m1", log=log, series=False)
     assert r["summary"]["faults"], "the run faulted"

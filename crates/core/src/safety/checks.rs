@@ -40,12 +40,9 @@ pub(super) struct Checker {
 impl Checker {
     /// The checks of `facility` (its URDF limits scaled by `config`).
     pub fn new(facility: &Model, config: SafetyConfig, setpoints: bool) -> Self {
-        let limits = facility.limits();
-        let n = limits.len();
-        let velocity =
-            DVector::from_iterator(n, limits.iter().map(|l| l.velocity * config.velocity_scale));
-        let effort =
-            DVector::from_iterator(n, limits.iter().map(|l| l.effort * config.torque_scale));
+        let n = facility.limits().len();
+        let velocity = config.velocity_limits(facility);
+        let effort = config.torque_limits(facility);
         let vehicle = facility.is_floating();
         let validator = Validator::new(facility, -config.position_margin, vehicle)
             .with_velocity_limits(velocity);

@@ -1,6 +1,9 @@
 //! The limits and the safe command of a [`Supervisor`](super::Supervisor).
 
+use nalgebra::DVector;
+
 use crate::error::{Error, Result};
+use crate::model::Model;
 
 /// Joint damping of the safe hold when none is given (N m s/rad).
 pub const DEFAULT_DAMPING: f64 = 5.0;
@@ -93,6 +96,26 @@ fn positive(what: &'static str, value: f64) -> Result<()> {
 }
 
 impl SafetyConfig {
+    /// The limits of the measured `|q̇ᵢ|` on `facility`: its URDF velocities times
+    /// `velocity_scale`.
+    pub fn velocity_limits(&self, facility: &Model) -> DVector<f64> {
+        let limits = facility.limits();
+        DVector::from_iterator(
+            limits.len(),
+            limits.iter().map(|l| l.velocity * self.velocity_scale),
+        )
+    }
+
+    /// The limits of the commanded `|τᵢ|` on `facility`: its URDF efforts times
+    /// `torque_scale`.
+    pub fn torque_limits(&self, facility: &Model) -> DVector<f64> {
+        let limits = facility.limits();
+        DVector::from_iterator(
+            limits.len(),
+            limits.iter().map(|l| l.effort * self.torque_scale),
+        )
+    }
+
     /// Checks every parameter.
     pub fn check(&self, nq: usize) -> Result<()> {
         if self.position_margin.is_nan() || self.position_margin == f64::INFINITY {

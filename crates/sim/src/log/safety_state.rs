@@ -54,16 +54,9 @@ impl SafetyGauge {
     /// The limits the supervisor of scenario `s` checks.
     pub fn of(s: &Scenario) -> Self {
         let safety = &s.config.safety;
-        let limits = s.facility.limits();
         Self {
-            velocity: limits
-                .iter()
-                .map(|l| l.velocity * safety.velocity_scale)
-                .collect(),
-            effort: limits
-                .iter()
-                .map(|l| l.effort * safety.torque_scale)
-                .collect(),
+            velocity: safety.velocity_limits(&s.facility).as_slice().to_vec(),
+            effort: safety.torque_limits(&s.facility).as_slice().to_vec(),
             periods: 0,
             held: false,
             qd: (0, 0.0),

@@ -22,7 +22,11 @@ src="$repo/target/site-src"
 step() { printf '\n==> %s\n' "$*"; }
 
 step "docs environment: $venv"
-if [ ! -x "$venv/bin/python" ]; then
+# A venv's scripts name its interpreter by absolute path: one moved with target/ (or made
+# for another checkout) is made again.
+shebang="$(head -n 1 "$venv/bin/pip" 2> /dev/null || true)"
+if [ ! -x "$venv/bin/python" ] || [ "${shebang#"#!$venv/bin/"}" = "$shebang" ]; then
+  rm -rf "$venv"
   python3 -m venv "$venv"
   "$venv/bin/python" -m pip install --quiet --upgrade pip
 fi

@@ -28,7 +28,11 @@ since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f s", b - a }'; }
 
 step "build environment: $venv (maturin, ziglang, auditwheel)"
 t0="$(now)"
-if [ ! -x "$venv/bin/python" ]; then
+# A venv's scripts name its interpreter by absolute path: one moved with target/ (or made
+# for another checkout) is made again.
+shebang="$(head -n 1 "$venv/bin/pip" 2> /dev/null || true)"
+if [ ! -x "$venv/bin/python" ] || [ "${shebang#"#!$venv/bin/"}" = "$shebang" ]; then
+  rm -rf "$venv"
   python3 -m venv "$venv"
   "$venv/bin/python" -m pip install --quiet --upgrade pip
 fi
